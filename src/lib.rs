@@ -12,6 +12,7 @@ pub mod bench;
 pub mod cli;
 pub mod dem;
 pub mod lumped;
+pub mod machine;
 pub mod material;
 pub mod optimize;
 pub mod output;

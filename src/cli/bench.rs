@@ -35,6 +35,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         ("optimize-full", crate::optimize::bench_full_figures),
         ("dem", || Ok(crate::dem::bench_figures())),
         ("panel", || Ok(crate::panel::bench_figures())),
+        ("machine", crate::machine::bench_figures),
     ];
     let groups: Vec<Group> = if args.full {
         groups.into_iter().chain(long).collect()

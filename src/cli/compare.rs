@@ -51,8 +51,12 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         }
     }
     let scenario = args.scenario.load()?;
-    let c = testbed::compare(&scenario)
-        .with_context(|| format!("comparing engines on {}", scenario.origin()))?;
+    let c = if scenario.panel_chain.is_some() {
+        compare_loaded(&scenario, args.json)?
+    } else {
+        testbed::compare(&scenario)
+            .with_context(|| format!("comparing engines on {}", scenario.origin()))?
+    };
     if args.json {
         print_json(&c)?;
     } else {
@@ -64,6 +68,14 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
             c.first_steady_cycle + c.steady_cycles,
             if c.settled { "" } else { " (not settled)" }
         );
+        if scenario.panel_chain.is_some() {
+            println!(
+                "lumped: panel element k_ez = {:.0} N/m, c_dz = {:.1} N·s/m; testbed: the panel chain with {} particles",
+                scenario.machine.panel.stiffness_n_per_m,
+                scenario.machine.panel.damping_n_s_per_m,
+                scenario.particles.count
+            );
+        }
         println!("                    lumped        testbed       difference");
         row("x1", &c.x1);
         row("x2", &c.x2);
@@ -85,4 +97,37 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         }
     }
     Ok(())
+}
+
+/// The loaded machine (panel chain + particles) against the lumped model with the
+/// scenario's panel element (k_ez, c_dz), with a progress bar for the long testbed run.
+fn compare_loaded(
+    scenario: &crate::scenario::Scenario,
+    quiet: bool,
+) -> anyhow::Result<testbed::Comparison> {
+    let pb = if quiet {
+        indicatif::ProgressBar::hidden()
+    } else {
+        indicatif::ProgressBar::new(1)
+    };
+    pb.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{spinner} loaded testbed [{bar:40}] {percent:>3}% {elapsed} (eta {eta})",
+        )
+        .expect("valid template")
+        .progress_chars("=> "),
+    );
+    let (trace, _deck, screening) = crate::machine::simulate(scenario, None, |done, all| {
+        pb.set_length(all);
+        pb.set_position(done);
+    })
+    .with_context(|| format!("running the loaded testbed of {}", scenario.origin()))?;
+    pb.finish_and_clear();
+    if !quiet {
+        crate::cli::run::print_screening(&screening, None, None, scenario.solver.duration_s);
+    }
+    let lumped = crate::lumped::simulate(scenario)
+        .with_context(|| format!("running the lumped model of {}", scenario.origin()))?
+        .trace;
+    Ok(testbed::compare_traces(scenario, &lumped, &trace)?)
 }

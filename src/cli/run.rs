@@ -56,6 +56,11 @@ struct Summary {
     steady: Option<testbed::SteadyAmplitudes>,
     recording: Option<PathBuf>,
     recorded_messages: Option<u64>,
+    /// With a panel chain: particles screened per class, undersize recovery.
+    screening: Option<crate::dem::ScreeningSummary>,
+    /// With a panel chain: particles still on the deck, and lost over an end or baffle.
+    particles_on_deck: Option<usize>,
+    particles_lost: Option<usize>,
 }
 
 /// Run `flipflow run`.
@@ -67,6 +72,8 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     }
     let mut tb = Testbed::new(&scenario)
         .with_context(|| format!("building the testbed of {}", scenario.origin()))?;
+    crate::machine::install(&mut tb, &scenario)
+        .with_context(|| format!("building the panel deck of {}", scenario.origin()))?;
     let dt = tb.dt_s();
     let steps = testbed::steps_for(duration, dt);
     // Installed before the recording opens: a Ctrl-C from then on finishes it.
@@ -113,6 +120,10 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let wall = started.elapsed().as_secs_f64();
     let recorded = tb.finish_recording().context("finishing the recording")?;
     let done = tb.step_count();
+    let deck = tb.world().get_resource::<crate::machine::DeckState>();
+    let screening = deck.map(|d| d.screening.summary());
+    let particles_on_deck = deck.map(|d| d.alive.iter().filter(|a| **a).count());
+    let particles_lost = deck.map(|d| d.lost);
     let trace = tb.take_trace();
     let steady = testbed::steady_amplitudes(&scenario, &trace)
         .ok()
@@ -129,6 +140,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         steady,
         recording: recorded.as_ref().map(|r| r.path.clone()),
         recorded_messages: recorded.as_ref().map(|r| r.message_count),
+        screening,
+        particles_on_deck,
+        particles_lost,
     };
     if args.json {
         print_json(&summary)?;
@@ -173,7 +187,45 @@ fn print_summary(s: &Summary) {
         }
         None => println!("steady state: too few excitation periods to measure amplitudes"),
     }
+    if let Some(sc) = &s.screening {
+        print_screening(sc, s.particles_on_deck, s.particles_lost, s.simulated_s);
+    }
     if let (Some(p), Some(n)) = (&s.recording, s.recorded_messages) {
         println!("recording: {} ({n} messages)", p.display());
+    }
+}
+
+/// The screening part of a loaded run's summary.
+pub fn print_screening(
+    sc: &crate::dem::ScreeningSummary,
+    on_deck: Option<usize>,
+    lost: Option<usize>,
+    simulated_s: f64,
+) {
+    let total: usize = sc.classes.iter().map(|c| c.total).sum();
+    let where_ = match (on_deck, lost) {
+        (Some(d), Some(l)) => format!("; {d} on the deck, {l} lost over an end or baffle"),
+        _ => String::new(),
+    };
+    println!(
+        "screening (cut size {:.1} mm): {} of {total} particles passed ({:.1} per s on average){where_}",
+        sc.cut_size_m * 1e3,
+        sc.passed_total,
+        sc.passed_total as f64 / simulated_s.max(1e-9),
+    );
+    for c in &sc.classes {
+        println!(
+            "  r = {:>5.1} mm  {:<9} {:>5} of {:>5} passed",
+            c.radius_m * 1e3,
+            if c.undersize { "undersize" } else { "oversize" },
+            c.passed,
+            c.total
+        );
+    }
+    match sc.undersize_recovery {
+        Some(e) => println!("  screening efficiency (undersize recovery): {:.1} %", 100.0 * e),
+        None => println!(
+            "  screening efficiency: undefined (no class is finer than the cut size; add one to particles.size_classes)"
+        ),
     }
 }

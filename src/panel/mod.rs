@@ -18,6 +18,7 @@
 
 pub mod chain;
 pub mod config;
+pub mod deck;
 pub mod fit;
 pub mod geometry;
 pub mod identify;

@@ -43,6 +43,10 @@ pub struct TestbedConfig {
     pub floating_frame_size_m: [f64; 3],
     /// Rest position of the floating frame's centre relative to the main frame's, m.
     pub floating_frame_offset_m: [f64; 3],
+    /// With a `panel_chain`: how many identical loaded panels the simulated one stands
+    /// for. Its forces on the frames are multiplied by this (1: the paper's single
+    /// panel element k_ez, c_dz).
+    pub panel_chain_copies: u32,
 }
 
 impl Default for TestbedConfig {
@@ -61,6 +65,7 @@ impl Default for TestbedConfig {
             main_frame_size_m: [3.2, 1.0, 2.2],
             floating_frame_size_m: [3.0, 0.3, 2.0],
             floating_frame_offset_m: [0.0, 0.75, 0.0],
+            panel_chain_copies: 1,
         }
     }
 }
@@ -107,6 +112,13 @@ impl TestbedConfig {
                 "testbed.trace_samples_per_period",
                 0.0,
                 "must be at least 1",
+            ));
+        }
+        if self.panel_chain_copies == 0 {
+            return Err(v(
+                "testbed.panel_chain_copies",
+                0.0,
+                "must be at least 1 (the simulated panel itself)",
             ));
         }
         if self.solver_iterations == 0 {

@@ -25,6 +25,9 @@ pub enum TestbedError {
     /// The lumped model failed (in a comparison).
     #[error(transparent)]
     Lumped(#[from] crate::lumped::LumpedError),
+    /// The material group could not be built (spawning, apertures).
+    #[error(transparent)]
+    Dem(#[from] crate::dem::DemError),
     /// Writing the recording failed.
     #[error(transparent)]
     Record(#[from] RecordError),

@@ -240,6 +240,49 @@ impl TestbedRecording {
         Ok(())
     }
 
+    /// Add a numeric topic (a `flipflow.*` message of one double per field) to the
+    /// recording, for worlds that log more than the frames' `/trace`.
+    pub fn add_scalars(
+        &mut self,
+        topic: &str,
+        message_name: &str,
+        fields: &[(&str, &str)],
+    ) -> Result<ScalarChannel, RecordError> {
+        self.rec.add_scalar_channel(topic, message_name, fields)
+    }
+
+    /// Whether step `step` falls on the numeric rate.
+    pub fn wants_numeric(&self, step: u64) -> bool {
+        step % self.numeric_every == 0
+    }
+
+    /// Log one sample of a topic made by [`add_scalars`](Self::add_scalars).
+    pub fn log_scalars(
+        &mut self,
+        ch: ScalarChannel,
+        t_s: f64,
+        values: &[f64],
+    ) -> Result<(), RecordError> {
+        self.rec.log_scalars(ch, t_s, values)
+    }
+
+    /// Log more scene entities at `t_s` (an extra `SceneUpdate` on `/scene`; Foxglove
+    /// keys entities by id, so these add to the frames' entities of the same time).
+    pub fn log_scene_entities(
+        &mut self,
+        t_s: f64,
+        entities: Vec<SceneEntity>,
+    ) -> Result<(), RecordError> {
+        self.rec.log(
+            &mut self.scene,
+            t_s,
+            &SceneUpdate {
+                deletions: Vec::new(),
+                entities,
+            },
+        )
+    }
+
     /// Finish and rename the recording into place.
     pub fn finish(self) -> Result<RecordingSummary, RecordError> {
         self.rec.finish()

@@ -265,6 +265,16 @@ impl Testbed {
         &mut self.world
     }
 
+    /// The step schedule, for worlds that add systems to it (the loaded machine).
+    pub fn schedule_mut(&mut self) -> &mut Schedule {
+        &mut self.schedule
+    }
+
+    /// Mutable access to the rapier world.
+    pub fn physics_mut(&mut self) -> &mut PhysicsWorld {
+        &mut self.world.resource_mut::<Physics>().into_inner().0
+    }
+
     /// The rapier handle of the body with `role`.
     pub fn body_handle(&mut self, role: FrameRole) -> Option<RigidBodyHandle> {
         let mut q = self.world.query::<(&FrameRole, &BodyLink)>();

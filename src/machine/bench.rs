@@ -1,0 +1,105 @@
+//! Speed of the loaded machine (`flipflow bench --only machine --full`): frames, shear
+//! springs, the 16-segment panel chain and 100 / 800 / 3 200 / 12 800 particles.
+//!
+//! The panel's width grows with the count (150 mm × n / 800, span fixed), so the bed
+//! is as deep as the paper's 800 particles on its 150 × 328 mm panel at every count.
+//! Each world first runs `SETTLE_S` so the particles land, then a timed stretch; the
+//! figures are wall and thread-CPU time per simulated second and CPU per particle-step.
+
+use std::time::Instant;
+
+use crate::bench::Figure;
+use crate::dem::bench::thread_cpu_s;
+use crate::scenario::Scenario;
+use crate::testbed::Testbed;
+
+/// Particle counts benchmarked.
+pub const COUNTS: [usize; 4] = [100, 800, 3200, 12_800];
+/// Time step of the benchmark, s (the loaded machine's world).
+pub const DT_S: f64 = 2.0e-4;
+/// Simulated time before timing (the particles fall onto the panel), s.
+pub const SETTLE_S: f64 = 0.15;
+
+/// The loaded machine with `count` particles on a panel widened for the count.
+pub fn bench_scenario(count: usize) -> Scenario {
+    let mut s = Scenario::default();
+    s.name = format!("loaded_{count}");
+    s.seed = 1;
+    s.testbed.dt_s = Some(DT_S);
+    let mut panel = crate::panel::PanelChainConfig {
+        mount_stretch: 1.04,
+        ..Default::default()
+    };
+    panel.width_m *= (count as f64 / crate::dem::PAPER_PARTICLE_COUNT as f64).max(1.0);
+    s.panel_chain = Some(panel);
+    s.particles.count = count;
+    s
+}
+
+/// Timing of one loaded machine.
+pub struct MachineTiming {
+    /// Particles.
+    pub count: usize,
+    /// Steps timed.
+    pub steps: u64,
+    /// Wall time per simulated second.
+    pub wall_per_sim: f64,
+    /// Thread CPU time per step, s.
+    pub cpu_step_s: f64,
+}
+
+/// Build, settle and time the machine with `count` particles for `steps` steps.
+pub fn time_machine(count: usize, steps: u64) -> anyhow::Result<MachineTiming> {
+    let s = bench_scenario(count);
+    let mut tb = Testbed::new(&s)?;
+    super::install(&mut tb, &s)?;
+    for _ in 0..(SETTLE_S / DT_S).round() as u64 {
+        tb.step()?;
+    }
+    let wall = Instant::now();
+    let cpu = thread_cpu_s();
+    for _ in 0..steps {
+        tb.step()?;
+    }
+    let cpu = thread_cpu_s() - cpu;
+    let wall = wall.elapsed().as_secs_f64();
+    Ok(MachineTiming {
+        count,
+        steps,
+        wall_per_sim: wall / (steps as f64 * DT_S),
+        cpu_step_s: cpu / steps as f64,
+    })
+}
+
+/// Figures for `flipflow bench`.
+pub fn bench_figures() -> anyhow::Result<Vec<Figure>> {
+    let mut out = Vec::new();
+    for &n in &COUNTS {
+        let steps = match n {
+            0..=1000 => 500,
+            1001..=4000 => 150,
+            _ => 40,
+        };
+        let t = time_machine(n, steps)?;
+        let tag = format!("loaded machine, {n} particles, dt {DT_S:.0e} s");
+        out.push(Figure::new(
+            format!("{tag}: simulated s per wall s"),
+            1.0 / t.wall_per_sim,
+            "s/s",
+            if n == 800 { "≥ 0.15" } else { "" },
+        ));
+        out.push(Figure::new(
+            format!("{tag}: wall s per simulated s"),
+            t.wall_per_sim,
+            "s/s",
+            "",
+        ));
+        out.push(Figure::new(
+            format!("{tag}: CPU per particle-step"),
+            t.cpu_step_s / n as f64 * 1e6,
+            "µs",
+            "flat across counts",
+        ));
+    }
+    Ok(out)
+}

@@ -1,0 +1,46 @@
+//! The loaded machine (issue 6, item 4): the testbed's frames with a panel chain and
+//! its material group between them, coupled in a staggered way.
+//!
+//! Owns the coupling of a [`PanelDeck`](crate::panel::deck::PanelDeck) to the frames
+//! of a [`Testbed`](crate::testbed::Testbed): the ECS resource [`DeckState`], the
+//! systems that move the clamps with the frames and feed the deck's forces back, the
+//! screening counter of the run, the deck's trace, and its 3D scene entities. It does
+//! not own the panel chain, the particles or the frames.
+//!
+//! ## Staggered coupling (DESIGN §2 "Frame–panel coupling")
+//! A 15 g segment jointed to a 1.3 t frame is an extreme mass ratio for an iterative
+//! solver, so the frames and the deck are not jointed. Each step n:
+//! 1. the frames receive the deck's forces measured in step n − 1 (explicit, one step
+//!    late, like every other force generator of the testbed);
+//! 2. clamp A and the walls (baffles, end walls) are moved kinematically to where the
+//!    main frame will be at t_{n+1} (x1 + v1·dt), clamp B to where the floating frame
+//!    will be (x1 + x2 + (v1 + v2)·dt);
+//! 3. rapier steps frames, panel and particles together;
+//! 4. the deck's forces on the frames are measured for step n + 1.
+//!
+//! The force on the floating frame is the panel's pull on clamp B (its joint reaction,
+//! [`PanelChain::anchor_force_n`](crate::panel::PanelChain::anchor_force_n)). The force
+//! on the main frame follows from the momentum of everything on the deck: the frames
+//! are the only bodies that push the deck's contents along x (gravity is along −y), so
+//! the contents' x momentum P = Σ m·v_x (segments and the particles still on the deck)
+//! changes by what the frames give it, and the frames receive −ΔP/dt in total:
+//!
+//! `F_main = −ΔP/dt − F_B`, `F_floating = F_B`.
+//!
+//! The end walls' and baffles' pushes on the particles (carried by the main frame) are
+//! in ΔP, so x momentum is conserved exactly and no contact impulse has to be read back.
+//! A particle that passes an aperture (screening) or leaves the deck is removed from the
+//! world once it is clear of the deck.
+//!
+//! ## References
+//! - The paper, §3.2 (panel and particles), §3.5 (Eq. 18 with the panel element).
+//! - DESIGN.md §2 (staggered frame–panel coupling).
+
+pub mod bench;
+mod deck;
+mod scene;
+
+pub use bench::bench_figures;
+pub use deck::{
+    DECK_CHANNELS, DeckState, MAX_DECK_DT_S, deck_trace, install, screening_summary, simulate,
+};
