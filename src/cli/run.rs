@@ -122,7 +122,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let done = tb.step_count();
     let deck = tb.world().get_resource::<crate::machine::DeckState>();
     let screening = deck.map(|d| d.screening.summary());
-    let particles_on_deck = deck.map(|d| d.alive.iter().filter(|a| **a).count());
+    let particles_on_deck = deck.map(|d| d.on_deck());
     let particles_lost = deck.map(|d| d.lost);
     let trace = tb.take_trace();
     let steady = testbed::steady_amplitudes(&scenario, &trace)
@@ -223,7 +223,10 @@ pub fn print_screening(
         );
     }
     match sc.undersize_recovery {
-        Some(e) => println!("  screening efficiency (undersize recovery): {:.1} %", 100.0 * e),
+        Some(e) => println!(
+            "  screening efficiency (undersize recovery): {:.1} %",
+            100.0 * e
+        ),
         None => println!(
             "  screening efficiency: undefined (no class is finer than the cut size; add one to particles.size_classes)"
         ),

@@ -1,16 +1,16 @@
 //! [`DeckState`] and the systems that couple a loaded panel to the testbed's frames.
 
 use bevy_ecs::prelude::*;
-use rapier3d_f64::prelude::Vector;
+use rapier3d_f64::prelude::{PhysicsWorld, Vector};
 
 use super::scene;
 use crate::dem::{DEFAULT_MAX_SPEED_M_S, ScreeningCounter, ScreeningSummary};
-use crate::panel::deck::PanelDeck;
 use crate::panel::End;
+use crate::panel::deck::PanelDeck;
 use crate::record::ScalarChannel;
 use crate::scenario::Scenario;
 use crate::testbed::components::{
-    BodyLink, ElementForce, FrameRole, Kinematics, KelvinVoigt, PanelElement,
+    BodyLink, ElementForce, FrameRole, KelvinVoigt, Kinematics, PanelElement,
 };
 use crate::testbed::resources::{Physics, RecordingSlot, StepClock, TraceSink};
 use crate::testbed::{Testbed, TestbedError, systems};
@@ -41,6 +41,8 @@ pub const DECK_CHANNELS: [(&str, &str); 7] = [
 /// The loaded panel in the testbed world, and what its coupling measured.
 #[derive(Resource)]
 pub struct DeckState {
+    /// The deck's own rapier world (particle integration parameters, substeps).
+    pub world: PhysicsWorld,
     /// The panel chain, walls and particles.
     pub deck: PanelDeck,
     /// Identical panels the simulated one stands for (forces on the frames × this).
@@ -79,8 +81,10 @@ struct DeckElement;
 
 /// Build the deck of `scenario` (its `panel_chain` and `particles`) into `tb` and add
 /// the coupling systems to its schedule. The scenario's lumped panel element (k_ez,
-/// c_dz) is removed: the chain replaces it. Integration parameters become those of the
-/// particles (`dem::particle_integration_parameters`).
+/// c_dz) is removed: the chain replaces it. The deck lives in its own rapier world
+/// with the particles' integration parameters (`dem::particle_integration_parameters`,
+/// several substeps); the frames' world keeps the testbed's (one substep, see
+/// `machine` module docs for why).
 pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError> {
     let Some(panel) = &scenario.panel_chain else {
         return Ok(());
@@ -133,22 +137,23 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
     );
     let stroke = stroke_allowance_m(scenario);
     let particles = &scenario.particles;
-    let deck = {
-        let phys = tb.physics_mut();
-        phys.integration_parameters = crate::dem::particle_integration_parameters(
+    let mut deck_world = PhysicsWorld {
+        gravity: Vector::new(0.0, -crate::testbed::GRAVITY_M_S2, 0.0),
+        integration_parameters: crate::dem::particle_integration_parameters(
             dt,
             particles.min_radius_m(),
             DEFAULT_MAX_SPEED_M_S,
-        );
-        PanelDeck::build(
-            phys,
-            panel,
-            particles,
-            deck_origin,
-            stroke,
-            scenario.seed,
-        )?
+        ),
+        ..Default::default()
     };
+    let deck = PanelDeck::build(
+        &mut deck_world,
+        panel,
+        particles,
+        deck_origin,
+        stroke,
+        scenario.seed,
+    )?;
     let radii: Vec<f64> = particles.size_classes.iter().map(|c| c.radius_m).collect();
     let screening = ScreeningCounter::new(
         &radii,
@@ -169,6 +174,7 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
     }
     world.spawn((PanelElement, DeckElement, ElementForce::default()));
     world.insert_resource(DeckState {
+        world: deck_world,
         deck,
         copies: config.panel_chain_copies as f64,
         frames: (main, floating),
@@ -185,7 +191,7 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
         screening_every: every,
     });
     tb.schedule_mut().add_systems(
-        (deck_frame_forces, deck_drive)
+        (deck_frame_forces, deck_drive, deck_step)
             .chain()
             .after(systems::shear_spring_banks)
             .before(systems::physics_step),
@@ -230,15 +236,40 @@ fn deck_frame_forces(
 ) {
     let (main, floating) = deck.frames;
     apply_x(&mut phys, &links, main, deck.copies * deck.force_main_n);
-    apply_x(&mut phys, &links, floating, deck.copies * deck.force_floating_n);
+    apply_x(
+        &mut phys,
+        &links,
+        floating,
+        deck.copies * deck.force_floating_n,
+    );
     // The panel channel's sign: the force resisting x2 (+F on main, −F on floating).
     for mut f in &mut element {
         f.0 = -deck.copies * deck.force_floating_n;
     }
 }
 
-fn contents_momentum_x(deck: &DeckState, phys: &Physics) -> f64 {
-    let bodies = &phys.0.bodies;
+/// Advance the deck's world by one step (from t_n to t_{n+1}, like the frames').
+fn deck_step(mut deck: ResMut<DeckState>) {
+    deck.world.step();
+}
+
+impl DeckState {
+    /// Particles on the deck: in the world and not screened.
+    pub fn on_deck(&self) -> usize {
+        (0..self.alive.len())
+            .filter(|&i| self.alive[i] && !self.screening.has_passed(i))
+            .count()
+    }
+
+    /// x momentum of the deck's contents (segments and the particles still in the
+    /// world), kg·m/s.
+    pub fn contents_momentum_x(&self) -> f64 {
+        contents_momentum_x(self)
+    }
+}
+
+fn contents_momentum_x(deck: &DeckState) -> f64 {
+    let bodies = &deck.world.bodies;
     let seg: f64 = deck
         .deck
         .chain
@@ -260,12 +291,7 @@ fn contents_momentum_x(deck: &DeckState, phys: &Physics) -> f64 {
 
 /// Move clamps and walls with the frames, advance the panel's tension laws, and note
 /// the contents' momentum before the step.
-fn deck_drive(
-    clock: Res<StepClock>,
-    mut deck: ResMut<DeckState>,
-    mut phys: ResMut<Physics>,
-    kin: Query<&Kinematics>,
-) {
+fn deck_drive(clock: Res<StepClock>, mut deck: ResMut<DeckState>, kin: Query<&Kinematics>) {
     let (Ok(main), Ok(floating)) = (kin.get(deck.frames.0), kin.get(deck.frames.1)) else {
         return;
     };
@@ -273,7 +299,7 @@ fn deck_drive(
     let x_main = main.x_m + main.v_m_s * dt;
     let x_float = floating.x_m + floating.v_m_s * dt;
     let deck = &mut *deck;
-    let world = &mut phys.0;
+    let world = &mut deck.world;
     deck.deck
         .chain
         .set_anchor_offset(world, End::A, Vector::X * x_main);
@@ -287,7 +313,7 @@ fn deck_drive(
         b.reset_torques(false);
     }
     deck.deck.chain.pre_step(world);
-    deck.momentum_before = contents_momentum_x(deck, &phys);
+    deck.momentum_before = contents_momentum_x(deck);
 }
 
 /// Measure the deck's forces on the frames, count and remove screened or lost
@@ -295,13 +321,12 @@ fn deck_drive(
 fn deck_sense(
     clock: Res<StepClock>,
     mut deck: ResMut<DeckState>,
-    mut phys: ResMut<Physics>,
     mut slot: NonSendMut<RecordingSlot>,
 ) {
     let deck = &mut *deck;
     let dt = clock.dt_s;
-    let after = contents_momentum_x(deck, &phys);
-    let world = &mut phys.0;
+    let after = contents_momentum_x(deck);
+    let world = &mut deck.world;
     let fa = deck.deck.chain.anchor_force_n(world, End::A).x;
     let fb = deck.deck.chain.anchor_force_n(world, End::B).x;
     deck.clamp_force_x_n = (fa, fb);
@@ -377,12 +402,11 @@ fn deck_record(
     clock: Res<StepClock>,
     sink: Res<TraceSink>,
     mut deck: ResMut<DeckState>,
-    phys: Res<Physics>,
     mut slot: NonSendMut<RecordingSlot>,
 ) {
     let deck = &mut *deck;
     let mid = deck.deck.chain.links.len() / 2;
-    let on_deck = deck.alive.iter().filter(|a| **a).count();
+    let on_deck = deck.on_deck();
     let sample = [
         deck.copies * deck.force_main_n,
         deck.copies * deck.force_floating_n,
@@ -443,7 +467,7 @@ fn deck_record(
         }
     }
     if r.is_ok() && rec.wants_display(clock.step) {
-        let entities = scene::deck_entities(&deck.deck, &deck.alive, &phys.0, t);
+        let entities = scene::deck_entities(&deck.deck, &deck.alive, &deck.world, t);
         r = rec.log_scene_entities(t, entities);
     }
     if let Err(e) = r {
@@ -473,14 +497,15 @@ pub fn simulate(
 ) -> Result<(Trace, Trace, ScreeningSummary), TestbedError> {
     let mut tb = Testbed::new(scenario)?;
     install(&mut tb, scenario)?;
-    let steps = crate::testbed::steps_for(
-        duration_s.unwrap_or(scenario.solver.duration_s),
-        tb.dt_s(),
-    );
+    let steps =
+        crate::testbed::steps_for(duration_s.unwrap_or(scenario.solver.duration_s), tb.dt_s());
     let every = (steps / 200).max(1);
-    tb.run(steps, &std::sync::atomic::AtomicBool::new(false), every, |d| {
-        progress(d, steps)
-    })?;
+    tb.run(
+        steps,
+        &std::sync::atomic::AtomicBool::new(false),
+        every,
+        |d| progress(d, steps),
+    )?;
     let deck = tb
         .world_mut()
         .remove_resource::<DeckState>()

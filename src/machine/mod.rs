@@ -15,7 +15,8 @@
 //! 2. clamp A and the walls (baffles, end walls) are moved kinematically to where the
 //!    main frame will be at t_{n+1} (x1 + v1·dt), clamp B to where the floating frame
 //!    will be (x1 + x2 + (v1 + v2)·dt);
-//! 3. rapier steps frames, panel and particles together;
+//! 3. rapier steps the frames' world and the deck's world (panel and particles), each
+//!    from t_n to t_{n+1};
 //! 4. the deck's forces on the frames are measured for step n + 1.
 //!
 //! The force on the floating frame is the panel's pull on clamp B (its joint reaction,
@@ -31,6 +32,19 @@
 //! in ΔP, so x momentum is conserved exactly and no contact impulse has to be read back.
 //! A particle that passes an aperture (screening) or leaves the deck is removed from the
 //! world once it is clear of the deck.
+//!
+//! ## Two rapier worlds
+//! The frames stay in the testbed's world with one solver substep; the deck has its
+//! own world with the particles' parameters (length unit = smallest diameter, stiff
+//! contacts, rapier's default 4 substeps). Rapier applies a constant external force in
+//! every substep and integrates positions after each, so with N substeps an explicit
+//! force generator gives x_{n+1} = x_n + v_n·dt + (N+1)/(2N)·a_n·dt², v_{n+1} = v_n +
+//! a_n·dt: for N = 1 that is symplectic Euler (amplification determinant 1), for N = 4
+//! the determinant is 1 + (3/8)(ω dt)² per step — negative damping. Measured on the
+//! frames alone at dt = 2e-4 s: 4 substeps raise x1 by 12 % and x2 by 10 % over the
+//! lumped model, 1 substep is within 0.4 %. Nothing but the kinematic clamps and the
+//! measured forces connects the two worlds, so splitting them costs nothing in
+//! coupling accuracy.
 //!
 //! ## References
 //! - The paper, §3.2 (panel and particles), §3.5 (Eq. 18 with the panel element).

@@ -2,7 +2,9 @@
 //! apertured plate), the baffles as translucent cubes, and the particles as spheres
 //! coloured by size class. Poses are in the testbed's `world` frame.
 
-use foxglove::messages::{Color, CubePrimitive, Pose, Quaternion, SceneEntity, SpherePrimitive, Vector3};
+use foxglove::messages::{
+    Color, CubePrimitive, Pose, Quaternion, SceneEntity, SpherePrimitive, Vector3,
+};
 use rapier3d_f64::prelude::{PhysicsWorld, Vector};
 
 use crate::panel::deck::PanelDeck;

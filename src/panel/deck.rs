@@ -75,9 +75,8 @@ impl PanelDeck {
         }
         let end_half = Vector::new(0.5 * WALL_THICKNESS_M, 0.5 * (h + t), half_w + BAFFLE_GAP_M);
         for side in [-1.0, 1.0] {
-            let c = ColliderBuilder::cuboid(end_half.x, end_half.y, end_half.z).translation(
-                Vector::new(side * (reach + end_half.x), 0.5 * (h - t), 0.0),
-            );
+            let c = ColliderBuilder::cuboid(end_half.x, end_half.y, end_half.z)
+                .translation(Vector::new(side * (reach + end_half.x), 0.5 * (h - t), 0.0));
             world.insert_collider(table.collider(c, MaterialTag::Baffle, 1), Some(walls));
         }
         // Clamp plates: each clamp carries a solid plate from the panel's end out under

@@ -270,11 +270,6 @@ impl Testbed {
         &mut self.schedule
     }
 
-    /// Mutable access to the rapier world.
-    pub fn physics_mut(&mut self) -> &mut PhysicsWorld {
-        &mut self.world.resource_mut::<Physics>().into_inner().0
-    }
-
     /// The rapier handle of the body with `role`.
     pub fn body_handle(&mut self, role: FrameRole) -> Option<RigidBodyHandle> {
         let mut q = self.world.query::<(&FrameRole, &BodyLink)>();

@@ -1,0 +1,184 @@
+//! Contracts of the loaded machine (frames + panel deck, `flipflow::machine`):
+//! - the staggered coupling conserves x momentum: frames and deck contents together
+//!   change momentum by the exciter's and support springs' impulses only (up to the
+//!   one step the deck's force is applied late);
+//! - a bare pretensioned panel standing for C identical panels moves the frames like
+//!   the lumped model with the panel element k_ez = C·P'(λ)·A/L (the chain's
+//!   small-amplitude stiffness from the Ogden planar law), c_dz = 0;
+//! - the same scenario and seed give identical traces;
+//! - particles finer than the aperture pass, coarser ones never do.
+
+use flipflow::machine::{self, DeckState};
+use flipflow::material::model::Mode;
+use flipflow::scenario::Scenario;
+use flipflow::testbed::{self, Testbed};
+
+fn loaded(particles: usize) -> Scenario {
+    let mut s = Scenario::default();
+    s.name = "loaded_test".into();
+    s.seed = 3;
+    s.testbed.dt_s = Some(2e-4);
+    s.testbed.trace_samples_per_period = 1_000_000; // every step
+    s.panel_chain = Some(flipflow::panel::PanelChainConfig {
+        mount_stretch: 1.04,
+        ..Default::default()
+    });
+    s.particles.count = particles;
+    s
+}
+
+#[test]
+fn frames_and_deck_change_momentum_by_the_external_impulse_only() {
+    let s = loaded(40);
+    let mut tb = Testbed::new(&s).unwrap();
+    machine::install(&mut tb, &s).unwrap();
+    let steps = 1500; // 0.3 s: the particles land and the panel is driven
+    // One step more than analysed: the trace holds the state at the start of each step.
+    let mut pc = vec![0.0];
+    let mut deck_force = Vec::new();
+    for _ in 0..=steps {
+        tb.step().unwrap();
+        let d = tb.world().resource::<DeckState>();
+        pc.push(d.contents_momentum_x());
+        deck_force.push(d.force_main_n + d.force_floating_n);
+    }
+    let deck = tb.world().resource::<DeckState>();
+    assert_eq!(deck.lost, 0, "no particle left the deck");
+    assert_eq!(
+        deck.screening.passed_total(),
+        0,
+        "no paper-size particle passes"
+    );
+    let last_deck_force = deck_force[steps - 1];
+    let tr = tb.take_trace();
+    assert_eq!(tr.len(), steps + 1);
+    let (m1, m2) = (
+        s.machine.main_frame.mass_kg,
+        s.machine.floating_frame.mass_kg,
+    );
+    let ch = |n| tr.channel(n).unwrap();
+    let (v1, v2, fex, fsup) = (
+        ch("v1_m_s"),
+        ch("v2_m_s"),
+        ch("exciter_force_n"),
+        ch("support_force_n"),
+    );
+    let dt = 2e-4;
+    let p = |n: usize| m1 * v1[n] + m2 * (v1[n] + v2[n]) + pc[n];
+    let impulse: f64 = (0..steps).map(|n| dt * (fex[n] - fsup[n])).sum();
+    let scale: f64 = (0..steps)
+        .map(|n| dt * (fex[n].abs() + fsup[n].abs()))
+        .sum();
+    // Σ over steps telescopes to the deck force measured in the last step and not yet
+    // applied to the frames.
+    let residual = p(steps) - p(0) - impulse + dt * last_deck_force;
+    assert!(
+        pc.iter().any(|p| p.abs() > 1e-4),
+        "the deck's contents moved along x"
+    );
+    assert!(
+        residual.abs() < 1e-9 * scale,
+        "momentum residual {residual:e} kg·m/s against impulses of {scale:e}"
+    );
+}
+
+#[test]
+fn a_bare_panel_moves_the_frames_like_its_lumped_stiffness() {
+    let copies = 40.0;
+    let mut s = loaded(0);
+    s.solver.duration_s = 6.0;
+    s.testbed.panel_chain_copies = copies as u32;
+    let panel = s.panel_chain.clone().unwrap();
+    let model = panel.material.hyperelastic.build();
+    let k_one = model.tangent_pa(Mode::Planar, panel.mount_stretch) * panel.cross_section_m2()
+        / panel.length_m;
+    let (trace, _deck, _screening) = machine::simulate(&s, None, |_, _| {}).unwrap();
+    let mut lumped = s.clone();
+    lumped.machine.panel.stiffness_n_per_m = copies * k_one;
+    lumped.machine.panel.damping_n_s_per_m = 0.0;
+    let lumped_trace = flipflow::lumped::simulate(&lumped).unwrap().trace;
+    let c = testbed::compare_traces(&lumped, &lumped_trace, &trace).unwrap();
+    // The frames alone at this dt differ from the lumped model by 0.3–0.4 % (the
+    // explicit first-order update, tests/testbed_compare.rs); the Ogden law is linear
+    // to 1 % over the ±0.7 % strain of the stroke.
+    assert!(
+        c.within(1.0, 1.0),
+        "x1 {:+.3} % {:+.3}°, x2 {:+.3} % {:+.3}°",
+        c.x1.amplitude_diff_pct(),
+        c.x1.phase_diff_deg(),
+        c.x2.amplitude_diff_pct(),
+        c.x2.phase_diff_deg()
+    );
+    // And the panel matters: without it the lumped x2 is several times larger.
+    let mut bare = s.clone();
+    bare.machine.panel.enabled = false;
+    let bare_trace = flipflow::lumped::simulate(&bare).unwrap().trace;
+    let without = testbed::compare_traces(&lumped, &lumped_trace, &bare_trace).unwrap();
+    assert!(
+        without.x2.amplitude_diff_pct() > 50.0,
+        "40 panels change x2: {:+.1} %",
+        without.x2.amplitude_diff_pct()
+    );
+}
+
+#[test]
+fn the_loaded_machine_is_deterministic() {
+    let s = loaded(60);
+    let run = || machine::simulate(&s, Some(0.08), |_, _| {}).unwrap();
+    let (a, da, _) = run();
+    let (b, db, _) = run();
+    assert!(a.len() > 300);
+    for (x, y) in a.channels.iter().zip(&b.channels) {
+        assert!(
+            x.values
+                .iter()
+                .zip(&y.values)
+                .all(|(p, q)| p.to_bits() == q.to_bits()),
+            "frames channel {} differs between runs",
+            x.name
+        );
+    }
+    for (x, y) in da.channels.iter().zip(&db.channels) {
+        assert!(
+            x.values
+                .iter()
+                .zip(&y.values)
+                .all(|(p, q)| p.to_bits() == q.to_bits()),
+            "deck channel {} differs between runs",
+            x.name
+        );
+    }
+}
+
+#[test]
+fn fine_particles_pass_the_panel_and_coarse_ones_never_do() {
+    let mut s = loaded(240);
+    s.particles.size_classes = vec![
+        flipflow::dem::SizeClass {
+            radius_m: 0.003,
+            fraction: 1.0,
+        },
+        flipflow::dem::SizeClass {
+            radius_m: 0.0045,
+            fraction: 1.0,
+        },
+        flipflow::dem::SizeClass {
+            radius_m: 0.0075,
+            fraction: 1.0,
+        },
+    ];
+    let (_, deck, sc) = machine::simulate(&s, Some(0.6), |_, _| {}).unwrap();
+    assert_eq!(sc.classes[0].total, 80);
+    assert!(
+        sc.classes[0].passed >= 8,
+        "6 mm spheres fall through 8 mm apertures: {} of 80",
+        sc.classes[0].passed
+    );
+    assert_eq!(sc.oversize_passed, 0, "no 9 or 15 mm sphere passes: {sc:?}");
+    let on_deck = deck.channel("particles_on_deck").unwrap();
+    assert_eq!(
+        *on_deck.last().unwrap() as usize + sc.passed_total,
+        240,
+        "every particle is on the deck or screened (none lost)"
+    );
+}
