@@ -38,6 +38,12 @@ enum Command {
 }
 
 fn main() {
+    // Die quietly on a closed pipe (`flipflow … | head`) like other command-line tools,
+    // instead of panicking on the next print.
+    // SAFETY: called first thing in main, before any thread exists.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     let result: anyhow::Result<()> = match cli.command {
         Command::Lumped(a) => flipflow::cli::lumped::run(a),

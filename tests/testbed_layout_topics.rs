@@ -13,6 +13,10 @@ const LAYOUT: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
     "/assets/foxglove/flipflow_testbed.json"
 );
+const LOADED_LAYOUT: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/assets/foxglove/flipflow_loaded.json"
+);
 
 /// (topic, field path or "") for every message path and topic in the layout.
 fn layout_paths(layout: &serde_json::Value) -> Vec<(String, String)> {
@@ -39,33 +43,43 @@ fn layout_paths(layout: &serde_json::Value) -> Vec<(String, String)> {
     out
 }
 
-#[test]
-fn every_layout_topic_exists_in_a_recording() {
-    let layout: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(LAYOUT).unwrap()).unwrap();
-    let paths = layout_paths(&layout);
-    assert!(paths.len() >= 5, "layout names its topics: {paths:?}");
-
-    let dir = std::env::temp_dir().join(format!("flipflow-layout-{}", std::process::id()));
+/// Record `steps` steps of `world` (with `particles` particles if it has a deck) and
+/// return the MCAP bytes.
+fn record(world: &str, particles: Option<usize>, steps: usize) -> Vec<u8> {
+    let dir = std::env::temp_dir().join(format!(
+        "flipflow-layout-{}-{}",
+        std::process::id(),
+        world.replace('/', "_")
+    ));
     let file = dir.join("layout.mcap");
-    let s = Scenario::load(Path::new(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/worlds/frames.ron"
-    )))
-    .unwrap();
+    let mut s = Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(world)).unwrap();
+    if let Some(n) = particles {
+        s.particles.count = n;
+    }
     let mut tb = Testbed::new(&s).unwrap();
+    flipflow::machine::install(&mut tb, &s).unwrap();
     tb.start_recording(
         &file,
         &Metadata::new("testbed", &s.to_ron(), s.seed, tb.dt_s()),
     )
     .unwrap();
-    for _ in 0..2000 {
+    for _ in 0..steps {
         tb.step().unwrap();
     }
     tb.finish_recording().unwrap();
-
     let bytes = std::fs::read(&file).unwrap();
-    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    bytes
+}
+
+/// Every topic and field of the layout at `layout_path` is in the recording `bytes`,
+/// and the 3D panel follows a published frame.
+fn check_layout(layout_path: &str, bytes: &[u8]) {
+    let layout: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(layout_path).unwrap()).unwrap();
+    let paths = layout_paths(&layout);
+    assert!(paths.len() >= 5, "layout names its topics: {paths:?}");
+    let summary = mcap::Summary::read(bytes).unwrap().unwrap();
     let mut fields: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     for ch in summary.channels.values() {
         let schema = ch.schema.as_ref().unwrap();
@@ -87,13 +101,11 @@ fn every_layout_topic_exists_in_a_recording() {
             );
         }
     }
-
-    // The 3D panel follows a frame that the /tf messages define.
     let follow = layout["configById"]["3D!flipflow"]["followTf"]
         .as_str()
         .unwrap();
     let mut frames = BTreeSet::new();
-    for m in mcap::MessageStream::new(&bytes).unwrap() {
+    for m in mcap::MessageStream::new(bytes).unwrap() {
         let m = m.unwrap();
         if m.channel.topic == "/tf" {
             let tf = foxglove::messages::FrameTransforms::decode(&m.data[..]).unwrap();
@@ -107,5 +119,41 @@ fn every_layout_topic_exists_in_a_recording() {
         frames.contains(follow),
         "followTf {follow} not among {frames:?}"
     );
-    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn every_layout_topic_exists_in_a_recording() {
+    check_layout(LAYOUT, &record("worlds/frames.ron", None, 2000));
+}
+
+#[test]
+fn the_loaded_layout_matches_a_loaded_recording_with_segments_and_particles() {
+    let bytes = record("worlds/loaded_800.ron", Some(30), 300);
+    check_layout(LOADED_LAYOUT, &bytes);
+    // The 3D scene draws every panel segment and every particle.
+    let (mut panels, mut particles) = (0, 0);
+    for m in mcap::MessageStream::new(&bytes).unwrap() {
+        let m = m.unwrap();
+        if m.channel.topic == "/scene" {
+            let u = foxglove::messages::SceneUpdate::decode(&m.data[..]).unwrap();
+            for e in u.entities {
+                match e.id.as_str() {
+                    "panel" => {
+                        assert_eq!(e.cubes.len(), 16, "16 segments");
+                        panels += 1;
+                    }
+                    "particles" => {
+                        assert_eq!(e.spheres.len(), 30, "every particle");
+                        assert!(e.spheres.iter().all(|s| s.pose.is_some()));
+                        particles += 1;
+                    }
+                    _ => {}
+                }
+            }
+        }
+    }
+    assert!(
+        panels > 0 && panels == particles,
+        "{panels} panel / {particles} particle entities"
+    );
 }

@@ -45,6 +45,8 @@ pub struct DeckState {
     pub world: PhysicsWorld,
     /// The panel chain, walls and particles.
     pub deck: PanelDeck,
+    /// Contact hooks for pairwise coefficients the Max rule cannot express.
+    hooks: Option<crate::dem::PairwiseMaterials>,
     /// Identical panels the simulated one stands for (forces on the frames × this).
     pub copies: f64,
     /// Main frame and floating frame entities.
@@ -103,14 +105,6 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
             dt,
             "a panel chain is stable only up to dt = 2e-4 s (force-based joint motors); \
              set testbed.dt_s=2e-4 or smaller",
-        ));
-    }
-    if scenario.particles.material_table().needs_hooks() {
-        return Err(invalid(
-            "particles.pairwise",
-            0.0,
-            "the loaded machine steps without contact hooks: use pairwise: Auto with \
-             friction values the Max rule can express (every particle–X value ≥ particle–particle)",
         ));
     }
     let config = tb.config().clone();
@@ -175,6 +169,7 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
     world.spawn((PanelElement, DeckElement, ElementForce::default()));
     world.insert_resource(DeckState {
         world: deck_world,
+        hooks: deck.bed.hooks(),
         deck,
         copies: config.panel_chain_copies as f64,
         frames: (main, floating),
@@ -250,7 +245,11 @@ fn deck_frame_forces(
 
 /// Advance the deck's world by one step (from t_n to t_{n+1}, like the frames').
 fn deck_step(mut deck: ResMut<DeckState>) {
-    deck.world.step();
+    let deck = &mut *deck;
+    match &deck.hooks {
+        Some(h) => deck.world.step_with_events(h, &()),
+        None => deck.world.step(),
+    }
 }
 
 impl DeckState {

@@ -1,0 +1,89 @@
+//! Contract of `flipflow run` / `flipflow compare` on a loaded world: the run summary
+//! reports screening per class and the recording holds the deck's topics; a time step
+//! the panel chain cannot take is refused with one line naming the file and field, and
+//! no recording is left behind.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("flipflow-machine-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn world() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/loaded_800.ron")
+}
+
+#[test]
+fn run_reports_screening_and_records_the_deck() {
+    let dir = scratch("run");
+    let out = dir.join("loaded.mcap");
+    let o = Command::new(env!("CARGO_BIN_EXE_flipflow"))
+        .args(["run"])
+        .arg(world())
+        .args([
+            "--duration",
+            "0.05",
+            "--set",
+            "particles.count=40",
+            "--json",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let sc = &v["screening"];
+    let classes = sc["classes"].as_array().unwrap();
+    assert_eq!(classes.len(), 4, "the world's four size classes");
+    let total: u64 = classes.iter().map(|c| c["total"].as_u64().unwrap()).sum();
+    assert_eq!(total, 40);
+    assert!(
+        classes[0]["undersize"].as_bool().unwrap(),
+        "6 mm < 8 mm cut"
+    );
+    assert!(
+        !classes[1]["undersize"].as_bool().unwrap(),
+        "9 mm > 8 mm cut"
+    );
+    assert_eq!(
+        v["particles_on_deck"].as_u64().unwrap() + sc["passed_total"].as_u64().unwrap(),
+        40
+    );
+    let bytes = std::fs::read(&out).unwrap();
+    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    let topics: Vec<&str> = summary
+        .channels
+        .values()
+        .map(|c| c.topic.as_str())
+        .collect();
+    for t in ["/trace", "/scene", "/tf", "/deck", "/screening"] {
+        assert!(topics.contains(&t), "{t} missing from {topics:?}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_time_step_the_panel_cannot_take_is_refused() {
+    let dir = scratch("dt");
+    let out = dir.join("loaded.mcap");
+    let o = Command::new(env!("CARGO_BIN_EXE_flipflow"))
+        .args(["run"])
+        .arg(world())
+        .args(["--set", "testbed.dt_s=5e-4", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    for e in ["loaded_800.ron", "testbed.dt_s", "2e-4"] {
+        assert!(err.contains(e), "`{e}` missing from: {err}");
+    }
+    assert!(!out.exists(), "no recording written");
+    let _ = std::fs::remove_dir_all(&dir);
+}
