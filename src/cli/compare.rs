@@ -23,6 +23,10 @@ pub struct CompareArgs {
     /// Print the comparison as one JSON document on stdout.
     #[arg(long)]
     pub json: bool,
+    /// With a panel chain: folder for the figures and traces (default
+    /// recordings/<scenario name>/).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<std::path::PathBuf>,
 }
 
 fn row(name: &str, s: &SignalComparison) {
@@ -52,7 +56,11 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
     }
     let scenario = args.scenario.load()?;
     let c = if scenario.panel_chain.is_some() {
-        compare_loaded(&scenario, args.json)?
+        let dir = args
+            .out
+            .clone()
+            .unwrap_or_else(|| std::path::PathBuf::from("recordings").join(&scenario.name));
+        compare_loaded(&scenario, args.json, &dir)?
     } else {
         testbed::compare(&scenario)
             .with_context(|| format!("comparing engines on {}", scenario.origin()))?
@@ -104,6 +112,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
 fn compare_loaded(
     scenario: &crate::scenario::Scenario,
     quiet: bool,
+    dir: &std::path::Path,
 ) -> anyhow::Result<testbed::Comparison> {
     let pb = if quiet {
         indicatif::ProgressBar::hidden()
@@ -117,7 +126,7 @@ fn compare_loaded(
         .expect("valid template")
         .progress_chars("=> "),
     );
-    let (trace, _deck, screening) = crate::machine::simulate(scenario, None, |done, all| {
+    let (trace, deck, screening) = crate::machine::simulate(scenario, None, |done, all| {
         pb.set_length(all);
         pb.set_position(done);
     })
@@ -129,5 +138,92 @@ fn compare_loaded(
     let lumped = crate::lumped::simulate(scenario)
         .with_context(|| format!("running the lumped model of {}", scenario.origin()))?
         .trace;
-    Ok(testbed::compare_traces(scenario, &lumped, &trace)?)
+    let c = testbed::compare_traces(scenario, &lumped, &trace)?;
+    let files = write_loaded_outputs(dir, &trace, &lumped, &deck)
+        .with_context(|| format!("writing the comparison's files to {}", dir.display()))?;
+    if !quiet {
+        for f in files {
+            println!("wrote {f}");
+        }
+    }
+    Ok(c)
+}
+
+/// Traces as CSV and a figure: x1 and x2 of both engines over the last second, the
+/// deck's forces on the frames, and the particles passed over time.
+fn write_loaded_outputs(
+    dir: &std::path::Path,
+    testbed: &crate::trace::Trace,
+    lumped: &crate::trace::Trace,
+    deck: &crate::trace::Trace,
+) -> anyhow::Result<Vec<String>> {
+    use crate::plot::{Chart, Series, save_png_grid};
+    std::fs::create_dir_all(dir)?;
+    let mut files = Vec::new();
+    for (name, tr) in [("testbed.csv", testbed), ("deck.csv", deck)] {
+        let p = dir.join(name);
+        tr.write_csv(&p)?;
+        files.push(p.display().to_string());
+    }
+    let t_end = testbed.time_s.last().copied().unwrap_or(0.0);
+    let window = |tr: &crate::trace::Trace, ch: &str, scale: f64, from: f64| -> Vec<(f64, f64)> {
+        let v = tr.channel(ch).unwrap_or(&[]);
+        tr.time_s
+            .iter()
+            .zip(v)
+            .filter(|(t, _)| **t >= from)
+            .map(|(t, x)| (*t, x * scale))
+            .collect()
+    };
+    let last = t_end - 1.0;
+    let charts = [
+        Chart::new("x1: main frame, last second", "t (s)", "x1 (mm)")
+            .with(Series::line(
+                "lumped (k_ez, c_dz)",
+                window(lumped, "x1_m", 1e3, last),
+            ))
+            .with(Series::line(
+                "testbed (panel chain + particles)",
+                window(testbed, "x1_m", 1e3, last),
+            )),
+        Chart::new(
+            "x2: floating relative to main, last second",
+            "t (s)",
+            "x2 (mm)",
+        )
+        .with(Series::line(
+            "lumped (k_ez, c_dz)",
+            window(lumped, "x2_m", 1e3, last),
+        ))
+        .with(Series::line(
+            "testbed (panel chain + particles)",
+            window(testbed, "x2_m", 1e3, last),
+        )),
+        Chart::new(
+            "deck forces on the frames, last second",
+            "t (s)",
+            "force (N)",
+        )
+        .with(Series::line(
+            "on main frame",
+            window(deck, "deck_force_main_n", 1.0, last),
+        ))
+        .with(Series::line(
+            "on floating frame",
+            window(deck, "deck_force_floating_n", 1.0, last),
+        )),
+        Chart::new("screening: particles passed", "t (s)", "particles")
+            .with(Series::line(
+                "passed",
+                window(deck, "particles_passed", 1.0, 0.0),
+            ))
+            .with(Series::line(
+                "on the deck",
+                window(deck, "particles_on_deck", 1.0, 0.0),
+            )),
+    ];
+    let png = dir.join("compare_loaded.png");
+    save_png_grid(&charts, 2, &png, (700, 360))?;
+    files.push(png.display().to_string());
+    Ok(files)
 }
