@@ -13,8 +13,10 @@ fn scratch(name: &str) -> PathBuf {
     d
 }
 
-fn world() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/loaded_800.ron")
+fn world(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("worlds")
+        .join(name)
 }
 
 #[test]
@@ -23,7 +25,7 @@ fn run_reports_screening_and_records_the_deck() {
     let out = dir.join("loaded.mcap");
     let o = Command::new(env!("CARGO_BIN_EXE_flipflow"))
         .args(["run"])
-        .arg(world())
+        .arg(world("loaded_screening.ron"))
         .args([
             "--duration",
             "0.05",
@@ -73,7 +75,7 @@ fn a_time_step_the_panel_cannot_take_is_refused() {
     let out = dir.join("loaded.mcap");
     let o = Command::new(env!("CARGO_BIN_EXE_flipflow"))
         .args(["run"])
-        .arg(world())
+        .arg(world("loaded_800.ron"))
         .args(["--set", "testbed.dt_s=5e-4", "--out"])
         .arg(&out)
         .output()
