@@ -14,9 +14,11 @@ use flipflow::scenario::Scenario;
 use flipflow::testbed::{self, Testbed};
 
 fn loaded(particles: usize) -> Scenario {
-    let mut s = Scenario::default();
-    s.name = "loaded_test".into();
-    s.seed = 3;
+    let mut s = Scenario {
+        name: "loaded_test".into(),
+        seed: 3,
+        ..Default::default()
+    };
     s.testbed.dt_s = Some(2e-4);
     s.testbed.trace_samples_per_period = 1_000_000; // every step
     s.panel_chain = Some(flipflow::panel::PanelChainConfig {

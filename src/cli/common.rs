@@ -54,12 +54,12 @@ pub fn progress(len: u64, what: &str) -> indicatif::ProgressBar {
     pb
 }
 
+/// Points of a curve in a chart, (x, y).
+pub type Curve = Vec<(f64, f64)>;
+
 /// The steady part of a lumped run's x2 phase portrait, (x2 in mm, ẋ2 in m/s), and its
 /// Poincaré section (one point per excitation period).
-pub fn steady_phase_portrait(
-    run: &crate::lumped::LumpedRun,
-    s: &Scenario,
-) -> (Vec<(f64, f64)>, Vec<(f64, f64)>) {
+pub fn steady_phase_portrait(run: &crate::lumped::LumpedRun, s: &Scenario) -> (Curve, Curve) {
     let x2 = run.trace.channel("x2_m").expect("x2 channel");
     let v2 = run.trace.channel("v2_m_s").expect("v2 channel");
     let start = run

@@ -22,9 +22,11 @@ pub const SETTLE_S: f64 = 0.15;
 
 /// The loaded machine with `count` particles on a panel widened for the count.
 pub fn bench_scenario(count: usize) -> Scenario {
-    let mut s = Scenario::default();
-    s.name = format!("loaded_{count}");
-    s.seed = 1;
+    let mut s = Scenario {
+        name: format!("loaded_{count}"),
+        seed: 1,
+        ..Default::default()
+    };
     s.testbed.dt_s = Some(DT_S);
     let mut panel = crate::panel::PanelChainConfig {
         mount_stretch: 1.04,
