@@ -4,7 +4,7 @@
 //! count from the bare panel to 800 particles, K does not fall by more than 5 %, and
 //! the quadratic k_ez(n) reproduces every measured K within 5 %.
 
-use flipflow::panel::identify;
+use flipflow::panel::{EndForce, identify};
 use flipflow::scenario::Scenario;
 
 #[test]
@@ -16,12 +16,15 @@ fn full_identification_of_the_world_file() {
     let id = identify(
         &panel,
         &cfg,
+        &s.particles,
         &[0, 100, 400, 600, 800],
         s.seed,
         2,
+        EndForce::Transfer,
         None,
         &|_| {},
-    );
+    )
+    .expect("rig");
     let rows = &id.rows;
     for w in rows.windows(2) {
         assert!(w[1].loss_angle_deg > w[0].loss_angle_deg, "θ: {:?}", w);

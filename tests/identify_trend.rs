@@ -4,7 +4,8 @@
 //! 5 %. A short rig (few particles, few cycles); the full run is `flipflow identify
 //! worlds/panel_identify.ron --particles 0,100,400,600,800` (see docs/panel.md).
 
-use flipflow::panel::{IdentifyConfig, PanelChainConfig, identify};
+use flipflow::dem::ParticlesConfig;
+use flipflow::panel::{EndForce, IdentifyConfig, PanelChainConfig, identify};
 
 #[test]
 fn stiffness_and_loss_angle_rise_with_particles_and_the_fit_reproduces_k() {
@@ -20,7 +21,19 @@ fn stiffness_and_loss_angle_rise_with_particles_and_the_fit_reproduces_k() {
         ..Default::default()
     };
     let counts = [0, 60, 120, 180];
-    let id = identify(&panel, &cfg, &counts, 1, 1, None, &|_| {});
+    let particles = ParticlesConfig::default();
+    let id = identify(
+        &panel,
+        &cfg,
+        &particles,
+        &counts,
+        1,
+        1,
+        EndForce::Transfer,
+        None,
+        &|_| {},
+    )
+    .expect("rig");
     for r in &id.rows {
         eprintln!(
             "n {:4}: K {:9.1} N/m  D {:.4}  θ {:.3}°  fit {:9.1}",

@@ -16,7 +16,7 @@ fn check(prony: Vec<PronyTerm>, hold_s: f64) {
     let mut panel = PanelChainConfig::default();
     panel.material.prony = prony.clone();
     let cfg = IdentifyConfig::default();
-    let mut rig = IdentificationRig::new(&panel, &cfg, 0, 0);
+    let mut rig = IdentificationRig::new(&panel, &cfg, &Default::default(), 0).expect("rig");
     rig.world.gravity = Vector::ZERO;
     let model = panel.material.hyperelastic.build();
     let area = panel.cross_section_m2();
@@ -43,7 +43,7 @@ fn check(prony: Vec<PronyTerm>, hold_s: f64) {
         let t = i as f64 * dt;
         rig.step(stretch * l * ramp(t, ramp_s));
         if t > 2.0 * ramp_s && i % 500 == 0 {
-            let got = -rig.chain.anchor_force_n(&rig.world, End::B).x;
+            let got = -rig.deck.chain.anchor_force_n(&rig.world, End::B).x;
             let want = reference(t);
             worst = worst.max((got - want).abs() / f_end);
             assert!(

@@ -9,7 +9,7 @@ use rapier3d_f64::prelude::Vector;
 fn quasi_static_stretch_follows_ogden_planar_times_cross_section() {
     let panel = PanelChainConfig::default();
     let cfg = IdentifyConfig::default();
-    let mut rig = IdentificationRig::new(&panel, &cfg, 0, 0);
+    let mut rig = IdentificationRig::new(&panel, &cfg, &Default::default(), 0).expect("rig");
     rig.world.gravity = Vector::ZERO;
     let model = panel.material.hyperelastic.build();
     let area = panel.cross_section_m2();
@@ -27,8 +27,8 @@ fn quasi_static_stretch_follows_ogden_planar_times_cross_section() {
         if i % (steps / 6) == 0 {
             let lambda = 1.0 + u / l;
             let want = model.planar_nominal_stress_pa(lambda) * area;
-            let got = -rig.chain.anchor_force_n(&rig.world, End::B).x;
-            let got_a = rig.chain.anchor_force_n(&rig.world, End::A).x;
+            let got = -rig.deck.chain.anchor_force_n(&rig.world, End::B).x;
+            let got_a = rig.deck.chain.anchor_force_n(&rig.world, End::A).x;
             eprintln!("λ {lambda:.3}: force {got:.2} N (A {got_a:.2}), Ogden·A {want:.2} N");
             assert!(
                 (got - want).abs() < 0.02 * want,

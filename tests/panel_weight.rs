@@ -1,18 +1,28 @@
 //! At rest under gravity, the vertical reactions at the two clamps balance the weight
-//! of the panel, and of the particles resting on it, within 1 %.
+//! of the panel, and of the `dem` particles resting on it, within 1 %: the end walls
+//! and baffles are on their own body, so they do not load the clamps.
 
+use flipflow::dem::ParticlesConfig;
 use flipflow::panel::{IdentificationRig, IdentifyConfig, PanelChainConfig, rig::GRAVITY_M_S2};
 
 #[test]
 fn clamp_reactions_balance_the_bare_panel_weight() {
     let panel = PanelChainConfig::default();
     let cfg = IdentifyConfig::default();
-    let mut rig = IdentificationRig::new(&panel, &cfg, 0, 0);
-    let mass = rig.chain.mass_kg;
-    // The panel's mass is its solid volume (apertures removed) times the density.
-    let geom = flipflow::panel::SegmentGeometry::new(&panel);
-    let want_mass = geom.volume_m3() * panel.segments as f64 * panel.density_kg_m3;
-    assert!((mass - want_mass).abs() < 1e-9 * want_mass);
+    let mut rig =
+        IdentificationRig::new(&panel, &cfg, &ParticlesConfig::default(), 0).expect("rig");
+    let mass = rig.deck.chain.mass_kg;
+    // The panel's mass is its solid volume (gross minus the apertures that fit across
+    // the width at pitch aperture + rib) times the density.
+    let per_row = (panel.width_m / (panel.aperture_width_m + panel.rib_width_m)).floor();
+    let holes = per_row * panel.segments as f64;
+    let volume = panel.length_m * panel.width_m * panel.thickness_m
+        - holes * panel.aperture_length_m * panel.aperture_width_m * panel.thickness_m;
+    let want_mass = volume * panel.density_kg_m3;
+    assert!(
+        (mass - want_mass).abs() < 1e-9 * want_mass,
+        "{mass} vs {want_mass}"
+    );
     let load = rig.settle(1.0, 0.2);
     let weight = mass * GRAVITY_M_S2;
     eprintln!("reactions {load:.5} N, weight {weight:.5} N");
@@ -20,18 +30,26 @@ fn clamp_reactions_balance_the_bare_panel_weight() {
 }
 
 #[test]
-fn clamp_reactions_balance_panel_and_particles() {
-    let panel = PanelChainConfig::default();
+fn clamp_reactions_balance_panel_and_a_hundred_particles() {
+    let panel = PanelChainConfig {
+        mount_stretch: 1.04,
+        ..Default::default()
+    };
     let cfg = IdentifyConfig::default();
-    // One layer of particles (the spawn grid holds 5 × 12 per layer): none is wedged
-    // against a baffle or an end wall, which would carry part of its weight by friction.
-    let mut rig = IdentificationRig::new(&panel, &cfg, 48, 7);
+    let particles = ParticlesConfig {
+        count: 100,
+        ..Default::default()
+    };
+    let mut rig = IdentificationRig::new(&panel, &cfg, &particles, 7).expect("rig");
     let load = rig.settle(0.8, 0.3);
-    let weight = (rig.chain.mass_kg + rig.particle_mass_kg) * GRAVITY_M_S2;
+    let weight = rig.deck.mass_kg() * GRAVITY_M_S2;
     eprintln!(
         "reactions {load:.4} N, weight {weight:.4} N (particles {:.4} kg)",
-        rig.particle_mass_kg
+        rig.deck.particle_mass_kg
     );
-    assert!(rig.particle_mass_kg > 2.0 * rig.chain.mass_kg);
+    assert_eq!(rig.deck.bed.len(), 100);
+    // The particles are most of the load, so a wall carrying part of them would show.
+    assert!(rig.deck.particle_mass_kg > 4.0 * rig.deck.chain.mass_kg);
+    assert_eq!(rig.deck.particles_lost(&rig.world), 0);
     assert!((load - weight).abs() < 0.01 * weight, "{load} vs {weight}");
 }

@@ -11,7 +11,7 @@ use anyhow::{Context, bail};
 use clap::Args;
 
 use super::common::{ScenarioArgs, out_dir, print_json, progress};
-use crate::panel::{self, Identification};
+use crate::panel::{self, EndForce, Identification};
 use crate::plot::{Chart, Series, save_png, save_png_grid};
 
 /// Arguments of `flipflow identify`.
@@ -19,9 +19,15 @@ use crate::plot::{Chart, Series, save_png, save_png_grid};
 pub struct IdentifyArgs {
     #[command(flatten)]
     scenario: ScenarioArgs,
-    /// Particle counts, comma separated (default: the scenario's identify.particles).
+    /// Particle counts, comma separated; each overrides `particles.count` (default: the
+    /// scenario's particles.count).
     #[arg(long, value_delimiter = ',')]
     particles: Vec<usize>,
+    /// End force whose loops give K (Eq. 10) and D (Eq. 12) for the fits: the force
+    /// transmitted to the fixed clamp (transfer) or the one the drive applies
+    /// (driving-point). Both are printed and written either way.
+    #[arg(long, value_enum, default_value_t = EndForce::Transfer)]
+    force: EndForce,
     /// Degree of the polynomials k_ez(n), D(n).
     #[arg(long, default_value_t = 2)]
     degree: usize,
@@ -60,7 +66,7 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
     };
     let pc = s.panel_chain.clone().unwrap_or_default();
     let counts = if args.particles.is_empty() {
-        vec![cfg.particles as usize]
+        vec![s.particles.count]
     } else {
         args.particles.clone()
     };
@@ -71,7 +77,18 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
     }
     let m = args.connected_mass_kg;
     let pb = progress(counts.len() as u64, "identify");
-    let id = panel::identify(&pc, &cfg, &counts, s.seed, args.degree, m, &|_| pb.inc(1));
+    let id = panel::identify(
+        &pc,
+        &cfg,
+        &s.particles,
+        &counts,
+        s.seed,
+        args.degree,
+        args.force,
+        m,
+        &|_| pb.inc(1),
+    )
+    .with_context(|| format!("{origin}: building the identification rig"))?;
     pb.finish_and_clear();
     let rec_n = args
         .recommend_for
@@ -110,9 +127,20 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
         pc.mount_stretch
     );
     println!(
-        "{:>6} {:>9} {:>11} {:>8} {:>7} {:>11} {:>8} {:>8} {:>10} {:>9} {:>8} {:>5}",
+        "K, D, θ from the {} force (--force); the other is shown as K_dp/θ_dp or K_tr/θ_tr",
+        match id.force {
+            EndForce::Transfer => "transfer (fixed clamp A)",
+            EndForce::DrivingPoint => "driving-point (driven clamp B)",
+        }
+    );
+    println!(
+        "{:>5} {:>8} {:>9} {:>6} {:>9} {:>6} {:>9} {:>7} {:>6} {:>9} {:>7} {:>7} {:>9} {:>7} {:>7} {:>8}",
         "n",
         "mass kg",
+        "K_tr N/m",
+        "θ_tr °",
+        "K_dp N/m",
+        "θ_dp °",
         "K N/m",
         "D",
         "θ °",
@@ -122,13 +150,17 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
         "c_dz N·s/m",
         "DK/ω",
         "sim/wall",
-        "lost"
+        "lost/thru"
     );
     for r in &id.rows {
         println!(
-            "{:>6} {:>9.3} {:>11.1} {:>8.4} {:>7.3} {:>11.1} {:>8.4} {:>8.3} {:>10.2} {:>9.2} {:>8.3} {:>5}",
+            "{:>5} {:>8.3} {:>9.1} {:>6.3} {:>9.1} {:>6.3} {:>9.1} {:>7.4} {:>6.3} {:>9.1} {:>7.4} {:>7.3} {:>9.2} {:>7.2} {:>7.3} {:>4}/{}",
             r.particles,
             r.particle_mass_kg,
+            r.transfer.stiffness_n_per_m,
+            r.transfer.loss_angle_deg,
+            r.driving_point.stiffness_n_per_m,
+            r.driving_point.loss_angle_deg,
             r.stiffness_n_per_m,
             r.loss_factor,
             r.loss_angle_deg,
@@ -138,7 +170,8 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
             r.damping_n_s_per_m,
             r.loop_damping_n_s_per_m,
             r.speed,
-            r.particles_lost
+            r.particles_lost,
+            r.particles_below_panel
         );
     }
     println!("k_ez(n) = {}   (Eq. 14)", summary.stiffness_fit);
@@ -166,13 +199,19 @@ fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<V
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let mut files = Vec::new();
     let mut csv = String::from(
-        "particles,particle_mass_kg,stiffness_n_per_m,loss_factor,loss_angle_deg,\
+        "particles,particle_mass_kg,force,stiffness_n_per_m,loss_factor,loss_angle_deg,\
          fitted_stiffness_n_per_m,fitted_loss_factor,connected_mass_kg,damping_n_s_per_m,\
-         loop_damping_n_s_per_m,wall_s,particles_lost\n",
+         loop_damping_n_s_per_m,transfer_stiffness_n_per_m,transfer_loss_factor,\
+         transfer_loss_angle_deg,driving_point_stiffness_n_per_m,driving_point_loss_factor,\
+         driving_point_loss_angle_deg,wall_s,particles_lost,particles_below_panel\n",
     );
+    let force = match id.force {
+        EndForce::Transfer => "transfer",
+        EndForce::DrivingPoint => "driving_point",
+    };
     for r in &id.rows {
         csv.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{force},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             r.particles,
             r.particle_mass_kg,
             r.stiffness_n_per_m,
@@ -183,8 +222,15 @@ fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<V
             r.connected_mass_kg,
             r.damping_n_s_per_m,
             r.loop_damping_n_s_per_m,
+            r.transfer.stiffness_n_per_m,
+            r.transfer.loss_factor,
+            r.transfer.loss_angle_deg,
+            r.driving_point.stiffness_n_per_m,
+            r.driving_point.loss_factor,
+            r.driving_point.loss_angle_deg,
             r.wall_s,
-            r.particles_lost
+            r.particles_lost,
+            r.particles_below_panel
         ));
     }
     let path = dir.join("identify.csv");
@@ -198,15 +244,19 @@ fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<V
             .with_context(|| format!("writing {}", path.display()))?;
         files.push(path.display().to_string());
     }
+    let (channel, force_name) = match id.force {
+        EndForce::Transfer => ("transfer_force_n", "force at the fixed clamp A (N)"),
+        EndForce::DrivingPoint => ("force_n", "force at the driven clamp B (N)"),
+    };
     let mut loops = Chart::new(
         "Hysteresis loops, steady cycles (Fig. 8)",
-        "displacement (mm)",
-        "end force (N)",
+        "displacement of clamp B (mm)",
+        force_name,
     );
     for run in &id.runs {
         let (a, b) = run.steady_range;
         let x = run.trace.channel("x_m").expect("channel");
-        let f = run.trace.channel("force_n").expect("channel");
+        let f = run.trace.channel(channel).expect("channel");
         let pts = (a..=b).map(|i| (x[i] * 1e3, f[i])).collect();
         loops = loops.with(Series::line(format!("n = {}", run.particles), pts));
     }
@@ -222,10 +272,17 @@ fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<V
     };
     let k_chart = Chart::new("Dynamic stiffness K (Fig. 9)", "particles n", "K (kN/m)")
         .with(Series::points(
-            "measured (Eq. 10)",
+            "transfer, clamp A (Eq. 10)",
             id.rows
                 .iter()
-                .map(|r| (r.particles as f64, r.stiffness_n_per_m * 1e-3))
+                .map(|r| (r.particles as f64, r.transfer.stiffness_n_per_m * 1e-3))
+                .collect(),
+        ))
+        .with(Series::points(
+            "driving point, clamp B (Eq. 10)",
+            id.rows
+                .iter()
+                .map(|r| (r.particles as f64, r.driving_point.stiffness_n_per_m * 1e-3))
                 .collect(),
         ))
         .with(Series::line(
@@ -234,10 +291,17 @@ fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<V
         ));
     let t_chart = Chart::new("Loss angle θ (Fig. 9)", "particles n", "θ (°)")
         .with(Series::points(
-            "measured (Eq. 11)",
+            "transfer, clamp A (Eq. 11)",
             id.rows
                 .iter()
-                .map(|r| (r.particles as f64, r.loss_angle_deg))
+                .map(|r| (r.particles as f64, r.transfer.loss_angle_deg))
+                .collect(),
+        ))
+        .with(Series::points(
+            "driving point, clamp B (Eq. 11)",
+            id.rows
+                .iter()
+                .map(|r| (r.particles as f64, r.driving_point.loss_angle_deg))
                 .collect(),
         ))
         .with(Series::line(

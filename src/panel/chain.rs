@@ -33,15 +33,18 @@
 use rapier3d_f64::prelude::*;
 
 use super::config::PanelChainConfig;
-use super::geometry::SegmentGeometry;
 use super::tension::LinkLaw;
+use crate::dem::{AperturePlate, DemError, MaterialTable, MaterialTag, aperture_plate};
 
-/// Collision group of panel segments.
+/// Collision group of panel segments (they touch particles only: never the walls, the
+/// other segments or the frames).
 pub const GROUP_PANEL: Group = Group::GROUP_1;
-/// Collision group of particles.
-pub const GROUP_PARTICLE: Group = Group::GROUP_2;
-/// Collision group of walls (baffles, end walls).
+/// Collision group of walls (baffles, end walls; they touch particles only). Particles
+/// keep rapier's default groups (member of all, touching all).
 pub const GROUP_WALL: Group = Group::GROUP_3;
+/// Every group but the panel's and the walls': what a particle is, as seen by the
+/// panel's and walls' filters.
+pub const GROUP_PARTICLE: Group = Group::ALL.difference(GROUP_PANEL.union(GROUP_WALL));
 /// Poisson's ratio of the incompressible panel material.
 pub const POISSON_RATIO: f64 = 0.5;
 /// Young's modulus over the initial shear modulus of an incompressible material.
@@ -98,17 +101,20 @@ fn joint_frame_point(world: &PhysicsWorld, body: RigidBodyHandle, local: Vector)
 
 impl PanelChain {
     /// Build the chain in `world`, clamp A at `origin_m`, the panel along +x and its
-    /// upper face normal +y. Segments collide with particles only and use
-    /// `friction` with the `Max` combine rule.
+    /// upper face normal +y. Each segment's collider is the apertured plate of
+    /// [`segment_plate`](Self::segment_plate), tagged [`MaterialTag::Panel`] with its
+    /// index in `table` (pairwise friction with particles); segments collide with
+    /// particles only.
     pub fn build(
         world: &mut PhysicsWorld,
         cfg: &PanelChainConfig,
         origin_m: Vector,
-        friction: f64,
-    ) -> Self {
+        table: &MaterialTable,
+    ) -> Result<Self, DemError> {
         let n = cfg.segments as usize;
         let s = cfg.segment_length_m();
-        let geom = SegmentGeometry::new(cfg);
+        let plate = Self::segment_plate(cfg);
+        let shape = aperture_plate(&plate)?;
         let model = cfg.material.hyperelastic.build();
         let mu0 = model.initial_shear_modulus_pa();
         let plate_d = YOUNG_OVER_SHEAR * mu0 * cfg.thickness_m.powi(3)
@@ -136,15 +142,11 @@ impl PanelChain {
                     .can_sleep(false)
                     .user_data(i as u128),
             );
-            for p in &geom.pieces {
-                let c = ColliderBuilder::cuboid(p.half_m.x, p.half_m.y, p.half_m.z)
-                    .translation(p.centre_m)
-                    .density(cfg.density_kg_m3)
-                    .friction(friction)
-                    .friction_combine_rule(CoefficientCombineRule::Max)
-                    .collision_groups(groups);
-                world.insert_collider(c, Some(body));
-            }
+            let c = table
+                .collider(shape.clone(), MaterialTag::Panel, i as u64)
+                .density(cfg.density_kg_m3)
+                .collision_groups(groups);
+            world.insert_collider(c, Some(body));
             mass_kg += world.bodies[body].mass();
             segments.push(body);
         }
@@ -203,7 +205,7 @@ impl PanelChain {
                 tension_n: 0.0,
             });
         }
-        Self {
+        Ok(Self {
             config: cfg.clone(),
             segments,
             links,
@@ -212,6 +214,21 @@ impl PanelChain {
             origin_m,
             mass_kg,
             segment_mass_kg: mass_kg / n as f64,
+        })
+    }
+
+    /// The apertured plate of one segment: `length_m / segments` long, one row of
+    /// `aperture_length_m × aperture_width_m` holes (real gaps), pitch across the width
+    /// `aperture_width_m + rib_width_m`, as many holes as fit, centred (the default:
+    /// four 8 × 25 mm holes, 6 mm ribs, 16 mm side margins).
+    pub fn segment_plate(cfg: &PanelChainConfig) -> AperturePlate {
+        let s = cfg.segment_length_m();
+        AperturePlate {
+            length_m: s,
+            width_m: cfg.width_m,
+            thickness_m: cfg.thickness_m,
+            aperture_m: [cfg.aperture_length_m, cfg.aperture_width_m],
+            pitch_m: [s, cfg.aperture_width_m + cfg.rib_width_m],
         }
     }
 

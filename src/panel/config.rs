@@ -173,6 +173,12 @@ impl PanelChainConfig {
 
 /// The identification rig (§3.3, `identify` in a scenario): one panel end fixed, the
 /// other driven harmonically, particles resting on the panel between side baffles.
+///
+/// The particles are the scenario's `particles` section ([`crate::dem::ParticlesConfig`]:
+/// count, size classes, density, pairwise friction, restitution); the rapier
+/// parameters are [`crate::dem::particle_integration_parameters`] (length unit = the
+/// smallest diameter, Hertz-frequency contact softness) with this block's `dt_s` and
+/// `solver_iterations`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct IdentifyConfig {
@@ -197,31 +203,6 @@ pub struct IdentifyConfig {
     pub dt_s: f64,
     /// Rapier solver iterations (substeps) per step.
     pub solver_iterations: u32,
-    /// Rapier `length_unit`, m: about the particle size.
-    pub length_unit_m: f64,
-    /// Natural frequency of rapier's soft contact constraints, Hz; `None` keeps
-    /// rapier's defaults (30 Hz, 60 Hz against fixed/kinematic bodies). Known problem
-    /// (docs/panel.md): at the defaults some 9 mm spheres squeeze through the 8 mm
-    /// apertures under an 800-particle bed; at the Hertz estimate (~3.5 kHz, the `dem`
-    /// branch's choice) they do not sink, but particles wedge between the end walls and
-    /// the panel.
-    pub contact_frequency_hz: Option<f64>,
-    /// Number of particles (the CLI's `--particles` overrides it per run).
-    pub particles: u32,
-    /// Particle radii of the size classes, m (paper: 4.5, 7.5, 12.5 mm).
-    pub particle_radii_m: Vec<f64>,
-    /// Number fraction of each size class (normalised).
-    pub particle_fractions: Vec<f64>,
-    /// Particle density, kg/m³ (paper: 2860).
-    pub particle_density_kg_m3: f64,
-    /// Friction particle–particle (paper: 0.45).
-    pub friction_particle: f64,
-    /// Friction particle–panel (paper: 0.48).
-    pub friction_panel: f64,
-    /// Friction particle–baffle (paper: 0.63).
-    pub friction_baffle: f64,
-    /// Restitution of particle contacts.
-    pub restitution: f64,
     /// Samples per drive period kept in the trace.
     pub samples_per_period: u32,
 }
@@ -238,16 +219,6 @@ impl Default for IdentifyConfig {
             steady_cycles: 4,
             dt_s: 1.0e-4,
             solver_iterations: 4,
-            length_unit_m: 0.01,
-            contact_frequency_hz: None,
-            particles: 0,
-            particle_radii_m: vec![4.5e-3, 7.5e-3, 12.5e-3],
-            particle_fractions: vec![1.0, 1.0, 1.0],
-            particle_density_kg_m3: 2860.0,
-            friction_particle: 0.45,
-            friction_panel: 0.48,
-            friction_baffle: 0.63,
-            restitution: 0.3,
             samples_per_period: 200,
         }
     }
@@ -265,15 +236,6 @@ impl IdentifyConfig {
             ("identify.amplitude_m", self.amplitude_m),
             ("identify.omega_rad_s", self.omega_rad_s),
             ("identify.dt_s", self.dt_s),
-            ("identify.length_unit_m", self.length_unit_m),
-            (
-                "identify.contact_frequency_hz",
-                self.contact_frequency_hz.unwrap_or(1.0),
-            ),
-            (
-                "identify.particle_density_kg_m3",
-                self.particle_density_kg_m3,
-            ),
         ];
         for (field, value) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -283,10 +245,6 @@ impl IdentifyConfig {
         let non_negative = [
             ("identify.settle_s", self.settle_s),
             ("identify.settle_damping_per_s", self.settle_damping_per_s),
-            ("identify.friction_particle", self.friction_particle),
-            ("identify.friction_panel", self.friction_panel),
-            ("identify.friction_baffle", self.friction_baffle),
-            ("identify.restitution", self.restitution),
         ];
         for (field, value) in non_negative {
             if !(value.is_finite() && value >= 0.0) {
@@ -315,40 +273,6 @@ impl IdentifyConfig {
                 "identify.samples_per_period",
                 self.samples_per_period as f64,
                 "needs at least 16 samples per period for the loop area",
-            ));
-        }
-        if self.particle_radii_m.is_empty()
-            || self.particle_radii_m.len() != self.particle_fractions.len()
-        {
-            return Err(v(
-                "identify.particle_fractions",
-                self.particle_fractions.len() as f64,
-                "give one fraction per entry of particle_radii_m",
-            ));
-        }
-        for (i, r) in self.particle_radii_m.iter().enumerate() {
-            if !(r.is_finite() && *r > 0.0) {
-                return Err(v(
-                    &format!("identify.particle_radii_m[{i}]"),
-                    *r,
-                    "must be positive",
-                ));
-            }
-        }
-        for (i, f) in self.particle_fractions.iter().enumerate() {
-            if !(f.is_finite() && *f >= 0.0) {
-                return Err(v(
-                    &format!("identify.particle_fractions[{i}]"),
-                    *f,
-                    "must be ≥ 0",
-                ));
-            }
-        }
-        if self.particle_fractions.iter().sum::<f64>() <= 0.0 {
-            return Err(v(
-                "identify.particle_fractions",
-                0.0,
-                "at least one must be positive",
             ));
         }
         Ok(())

@@ -1,16 +1,17 @@
 //! The flexible screen panel (issue 6, items 1 and 3): the panel as a chain of rigid
 //! segments with the Ogden planar tension law, Prony relaxation and plate bending
 //! ([`PanelChain`], [`LinkLaw`]); real apertures in each segment's compound collider
-//! ([`SegmentGeometry`]); kinematic clamps whose reactions are the panel's end forces;
-//! and the §3.3 identification rig ([`IdentificationRig`]) with the Kelvin–Voigt fits
-//! of §3.4 ([`PolyFit`]).
+//! (`dem::AperturePlate`); kinematic clamps whose reactions are the panel's end forces;
+//! the loaded panel with its walls and `dem` particles ([`PanelDeck`]); and the §3.3
+//! identification rig ([`IdentificationRig`]) with the Kelvin–Voigt fits of §3.4
+//! ([`PolyFit`]).
 //!
 //! Equations: Ogden (Eq. 4, Table 1) in planar tension, Prony (Eq. 7, Table 2) by a
 //! recursive hereditary integral (see [`tension`]), K, D, θ (Eqs. 10–12) from
 //! [`crate::analysis::hysteresis`], k_ez(n), c_dz = 2D√(k_ez m), D(n) (Eqs. 14–17).
 //!
-//! This module owns no command-line code (`cli::identify`) and no frames; the particles
-//! here are a minimal stand-in until the `dem` module lands ([`particles`]).
+//! This module owns no command-line code (`cli::identify`) and no frames; the particles,
+//! their materials and the apertured plates are `crate::dem`'s.
 //!
 //! ## References
 //! - The paper, §3.2–3.4, Eqs. 4, 7, 10–17, Tables 1–2, Figs. 7–9.
@@ -18,24 +19,24 @@
 
 pub mod chain;
 pub mod config;
+pub mod deck;
 pub mod fit;
-pub mod geometry;
 pub mod identify;
-pub mod particles;
 pub mod rig;
 pub mod tension;
 
 pub use chain::{End, PanelChain};
 pub use config::{IdentifyConfig, PanelChainConfig};
+pub use deck::PanelDeck;
 pub use fit::PolyFit;
-pub use geometry::SegmentGeometry;
-pub use identify::{Identification, IdentifyRow, identify};
+pub use identify::{EndForce, Identification, IdentifyRow, LoopFigures, identify};
 pub use rig::{IdentificationRig, RigRun};
 pub use tension::LinkLaw;
 
 /// Speed figures for `flipflow bench`: the bare 16-segment panel's cost per step and
 /// the identification rig's steps per second with 100 and 800 particles resting on the
-/// panel (dt 1e-4 s, 4 substeps, length unit 1 cm), world building excluded.
+/// panel (dt 1e-4 s, 4 substeps, `dem` integration parameters), world building and
+/// settling excluded.
 pub fn bench_figures() -> Vec<crate::bench::Figure> {
     let panel = PanelChainConfig {
         mount_stretch: 1.04,
@@ -43,7 +44,11 @@ pub fn bench_figures() -> Vec<crate::bench::Figure> {
     };
     let cfg = IdentifyConfig::default();
     let per_step = |particles: usize, settle_s: f64, steps: usize| {
-        let mut rig = IdentificationRig::new(&panel, &cfg, particles, 0);
+        let p = crate::dem::ParticlesConfig {
+            count: particles,
+            ..Default::default()
+        };
+        let mut rig = IdentificationRig::new(&panel, &cfg, &p, 0).expect("default rig");
         rig.settle(settle_s, cfg.dt_s);
         let mut i = 0u64;
         crate::bench::median_seconds(3, || {

@@ -1,52 +1,63 @@
-//! [`IdentificationRig`]: the §3.3 test — panel clamp A fixed, clamp B driven
-//! harmonically along the span, particles resting on the panel between side baffles and
-//! end walls (the end walls ride on the clamps); the end force is the x reaction at the
-//! driven clamp.
+//! [`IdentificationRig`]: the §3.3 test — a [`PanelDeck`] with clamp A fixed, clamp B
+//! driven harmonically along the span and the walls (baffles, end walls) at rest,
+//! particles of the scenario's `particles` section resting on the panel.
 //!
 //! The run: particles fall and settle for `settle_s` with both clamps at rest; then
 //! x_B(t) = X r(t) sin ωt, with r ramping linearly from 0 to 1 over `ramp_cycles`, for
 //! `drive_cycles` more cycles. Force and displacement are averaged over each sample
 //! interval (a box filter — the paper filters its force signal too) and the last
-//! `steady_cycles` loops give K, D and θ (Eqs. 10–12).
+//! `steady_cycles` loops give K, D and θ (Eqs. 10–12) twice:
+//!
+//! - **driving point**: the force the drive applies to clamp B, `−F_B,x`;
+//! - **transfer** (blocked, ISO 10846-1): the force the panel passes on to the fixed
+//!   clamp A, `F_A,x` — what a load cell on the fixed fixture reads, and what a panel
+//!   between two frames transmits to the other frame.
+//!
+//! The two differ by the x-force that accelerates the panel and is passed to the bed
+//! by friction (docs/panel.md, "Which force").
+//!
+//! ## References
+//! - The paper, §3.3, Eqs. 10–12, Figs. 8–9.
+//! - ISO 10846-1:2008, *Acoustics and vibration — Laboratory measurement of
+//!   vibro-acoustic transfer properties of resilient elements*, Part 1 (driving-point
+//!   and blocked transfer dynamic stiffness).
 
 use std::time::Instant;
 
 use rapier3d_f64::prelude::*;
 
-use super::chain::{End, GROUP_PARTICLE, GROUP_WALL, PanelChain};
+use super::chain::End;
 use super::config::{IdentifyConfig, PanelChainConfig};
-use super::particles;
+use super::deck::PanelDeck;
 use crate::analysis::hysteresis::{self, HysteresisSummary};
+use crate::dem::{
+    DEFAULT_MAX_SPEED_M_S, DemError, PAPER_RADII_M, PairwiseMaterials, ParticlesConfig,
+    particle_integration_parameters,
+};
 use crate::trace::Trace;
 
 /// Standard gravity, m/s² (along −y).
 pub const GRAVITY_M_S2: f64 = 9.81;
-/// Thickness of baffles and end walls, m.
-pub const WALL_THICKNESS_M: f64 = 0.005;
-/// Clearance between a baffle and the panel's edge, m (below the smallest radius).
-pub const BAFFLE_GAP_M: f64 = 1.0e-3;
 
 /// Channels of the rig's trace.
-pub const CHANNELS: [(&str, &str); 5] = [
+pub const CHANNELS: [(&str, &str); 6] = [
     ("x_m", "m"),
     ("force_n", "N"),
+    ("transfer_force_n", "N"),
     ("reaction_a_y_n", "N"),
     ("reaction_b_y_n", "N"),
     ("tension_mid_n", "N"),
 ];
 
-/// The identification world: rapier sets, the panel chain and the particles.
+/// The identification world: rapier sets and the loaded panel.
 pub struct IdentificationRig {
     /// The rapier world.
     pub world: PhysicsWorld,
-    /// The panel.
-    pub chain: PanelChain,
-    /// The particles.
-    pub particles: Vec<RigidBodyHandle>,
-    /// Total particle mass, kg.
-    pub particle_mass_kg: f64,
+    /// The panel, walls and particles.
+    pub deck: PanelDeck,
     /// The rig settings.
     pub config: IdentifyConfig,
+    hooks: Option<PairwiseMaterials>,
 }
 
 /// The result of one identification run.
@@ -58,15 +69,19 @@ pub struct RigRun {
     pub panel_mass_kg: f64,
     /// Particle mass, kg.
     pub particle_mass_kg: f64,
-    /// K, D, θ of the steady loops.
+    /// K, D, θ of the steady loops from the driving-point force (clamp B).
     pub summary: HysteresisSummary,
-    /// Time since the drive started (s), displacement, force, reactions.
+    /// K, D, θ of the steady loops from the transfer force (clamp A).
+    pub transfer_summary: HysteresisSummary,
+    /// Time since the drive started (s), displacement, forces, reactions.
     #[serde(skip)]
     pub trace: Trace,
     /// Sample range of the analysed loops in `trace`.
     pub steady_range: (usize, usize),
-    /// Particles that left the panel (below it or outside the baffles) by the end.
+    /// Particles that left the bed (below the baffles or outside them) by the end.
     pub particles_lost: usize,
+    /// Particles below the panel (went through it) by the end.
+    pub particles_below_panel: usize,
     /// Rapier steps taken.
     pub steps: u64,
     /// Wall time of the run, s.
@@ -74,100 +89,58 @@ pub struct RigRun {
 }
 
 impl IdentificationRig {
-    /// Build the rig with `particles` particles spawned with `seed`.
+    /// Build the rig with the particles of `particles` (its `count`) spawned with
+    /// `seed`.
     pub fn new(
         panel: &PanelChainConfig,
         cfg: &IdentifyConfig,
-        particles: usize,
+        particles: &ParticlesConfig,
         seed: u64,
-    ) -> Self {
+    ) -> Result<Self, DemError> {
+        let min_r = particles.min_radius_m();
+        let min_r = if min_r.is_finite() {
+            min_r
+        } else {
+            PAPER_RADII_M[0]
+        };
+        let mut ip = particle_integration_parameters(cfg.dt_s, min_r, DEFAULT_MAX_SPEED_M_S);
+        ip.num_solver_iterations = cfg.solver_iterations as usize;
         let mut world = PhysicsWorld {
             gravity: Vector::new(0.0, -GRAVITY_M_S2, 0.0),
+            integration_parameters: ip,
             ..Default::default()
         };
-        let ip = &mut world.integration_parameters;
-        ip.dt = cfg.dt_s;
-        ip.length_unit = cfg.length_unit_m;
-        ip.num_solver_iterations = cfg.solver_iterations as usize;
-        // The default cap is 400 length units/s (4 m/s at 1 cm), below the ~7 m/s of a
-        // panel snapping taut (DESIGN §3).
-        ip.normalized_max_linear_velocity = 100.0 / cfg.length_unit_m;
-        if let Some(f) = cfg.contact_frequency_hz {
-            ip.contact_softness.natural_frequency = f;
-            ip.static_contact_softness.natural_frequency = f;
-        }
-        let chain = PanelChain::build(&mut world, panel, Vector::ZERO, cfg.friction_panel);
-        let span = panel.mount_stretch * panel.length_m;
-        let t = panel.thickness_m;
-        let h = panel.baffle_height_m;
-        let wall_groups =
-            InteractionGroups::new(GROUP_WALL, GROUP_PARTICLE, InteractionTestMode::And);
-        let wall = |hx: f64, hy: f64, hz: f64, at: Vector| {
-            ColliderBuilder::cuboid(hx, hy, hz)
-                .translation(at)
-                .friction(cfg.friction_baffle)
-                .friction_combine_rule(CoefficientCombineRule::Max)
-                .collision_groups(wall_groups)
-                .density(0.0)
-        };
-        let half_w = 0.5 * panel.width_m;
-        let y_mid = 0.5 * (h - t);
-        let end_half = Vector::new(0.5 * WALL_THICKNESS_M, 0.5 * (h + t), half_w + BAFFLE_GAP_M);
-        let wa = wall(
-            end_half.x,
-            end_half.y,
-            end_half.z,
-            Vector::new(-end_half.x, y_mid, 0.0),
-        );
-        world.insert_collider(wa, Some(chain.anchor_a));
-        let wb = wall(
-            end_half.x,
-            end_half.y,
-            end_half.z,
-            Vector::new(end_half.x, y_mid, 0.0),
-        );
-        world.insert_collider(wb, Some(chain.anchor_b));
-        let baffles = world.insert_body(RigidBodyBuilder::fixed());
-        let len = span + 2.0 * cfg.amplitude_m + 4.0 * WALL_THICKNESS_M;
-        for sign in [-1.0, 1.0] {
-            let z = sign * (half_w + BAFFLE_GAP_M + 0.5 * WALL_THICKNESS_M);
-            let b = wall(
-                0.5 * len,
-                0.5 * (h + t),
-                0.5 * WALL_THICKNESS_M,
-                Vector::new(0.5 * span, y_mid, z),
-            );
-            world.insert_collider(b, Some(baffles));
-        }
-        let (handles, mass) = particles::spawn(
+        let deck = PanelDeck::build(
             &mut world,
-            cfg,
+            panel,
             particles,
+            Vector::ZERO,
+            cfg.amplitude_m,
             seed,
-            (0.0, span),
-            panel.width_m,
-            0.5 * t,
-        );
-        Self {
+        )?;
+        let hooks = deck.hooks();
+        Ok(Self {
             world,
-            chain,
-            particles: handles,
-            particle_mass_kg: mass,
+            deck,
             config: cfg.clone(),
-        }
+            hooks,
+        })
     }
 
     /// One step with clamp B at offset `x_b_m` at its end.
     pub fn step(&mut self, x_b_m: f64) {
-        for s in &self.chain.segments {
+        let chain = &mut self.deck.chain;
+        for s in &chain.segments {
             let b = &mut self.world.bodies[*s];
             b.reset_forces(false);
             b.reset_torques(false);
         }
-        self.chain
-            .set_anchor_offset(&mut self.world, End::B, Vector::X * x_b_m);
-        self.chain.pre_step(&mut self.world);
-        self.world.step();
+        chain.set_anchor_offset(&mut self.world, End::B, Vector::X * x_b_m);
+        chain.pre_step(&mut self.world);
+        match &self.hooks {
+            Some(h) => self.world.step_with_events(h, &()),
+            None => self.world.step(),
+        }
     }
 
     /// Run the settle phase and return the mean vertical force the panel puts on both
@@ -181,8 +154,8 @@ impl IdentificationRig {
         for i in 0..steps {
             self.step(0.0);
             if i >= steps - avg {
-                let fa = self.chain.anchor_force_n(&self.world, End::A);
-                let fb = self.chain.anchor_force_n(&self.world, End::B);
+                let fa = self.deck.chain.anchor_force_n(&self.world, End::A);
+                let fb = self.deck.chain.anchor_force_n(&self.world, End::B);
                 sum += -(fa.y + fb.y);
             }
         }
@@ -190,22 +163,8 @@ impl IdentificationRig {
         sum / avg as f64
     }
 
-    /// Particles now below the panel's lowest point or outside the baffles.
-    pub fn particles_lost(&self) -> usize {
-        let cfg = &self.chain.config;
-        let floor = -(cfg.length_m + cfg.baffle_height_m);
-        let half_w = 0.5 * cfg.width_m + BAFFLE_GAP_M + WALL_THICKNESS_M;
-        self.particles
-            .iter()
-            .filter(|h| {
-                let p = self.world.bodies[**h].translation();
-                p.y < floor || p.z.abs() > half_w
-            })
-            .count()
-    }
-
     fn set_segment_damping(&mut self, per_s: f64) {
-        for s in &self.chain.segments {
+        for s in &self.deck.chain.segments {
             let b = &mut self.world.bodies[*s];
             b.set_linear_damping(per_s);
             b.set_angular_damping(per_s);
@@ -225,9 +184,9 @@ impl IdentificationRig {
         let per_sample = ((period / dt / cfg.samples_per_period as f64).round() as u64).max(1);
         let mut trace = Trace::new(&CHANNELS);
         let ramp_s = cfg.ramp_cycles as f64 * period;
-        let mut acc = [0.0; 5];
+        let mut acc = [0.0; CHANNELS.len()];
         let mut t_acc = 0.0;
-        let mid = self.chain.links.len() / 2;
+        let mid = self.deck.chain.links.len() / 2;
         for i in 1..=n_steps {
             let t = i as f64 * dt;
             let r = if ramp_s > 0.0 {
@@ -237,9 +196,10 @@ impl IdentificationRig {
             };
             let x = cfg.amplitude_m * r * (cfg.omega_rad_s * t).sin();
             self.step(x);
-            let fa = self.chain.anchor_force_n(&self.world, End::A);
-            let fb = self.chain.anchor_force_n(&self.world, End::B);
-            let sample = [x, -fb.x, -fa.y, -fb.y, self.chain.links[mid].tension_n];
+            let chain = &self.deck.chain;
+            let fa = chain.anchor_force_n(&self.world, End::A);
+            let fb = chain.anchor_force_n(&self.world, End::B);
+            let sample = [x, -fb.x, fa.x, -fa.y, -fb.y, chain.links[mid].tension_n];
             for (a, v) in acc.iter_mut().zip(sample) {
                 *a += v;
             }
@@ -248,7 +208,7 @@ impl IdentificationRig {
                 let k = per_sample as f64;
                 let mean: Vec<f64> = acc.iter().map(|a| a / k).collect();
                 trace.push(t_acc / k, &mean);
-                acc = [0.0; 5];
+                acc = [0.0; CHANNELS.len()];
                 t_acc = 0.0;
             }
         }
@@ -269,15 +229,18 @@ impl IdentificationRig {
             .collect();
         let x = &trace.channel("x_m").expect("channel")[first..];
         let f = &trace.channel("force_n").expect("channel")[first..];
+        let f_a = &trace.channel("transfer_force_n").expect("channel")[first..];
         let summary = hysteresis::analyse(x, f, &bounds);
+        let transfer_summary = hysteresis::analyse(x, f_a, &bounds);
         let end = first + bounds.last().map(|b| b.1).unwrap_or(0);
-        let particles_lost = self.particles_lost();
         RigRun {
-            particles_lost,
-            particles: self.particles.len(),
-            panel_mass_kg: self.chain.mass_kg,
-            particle_mass_kg: self.particle_mass_kg,
+            particles_lost: self.deck.particles_lost(&self.world),
+            particles_below_panel: self.deck.particles_below_panel(&self.world),
+            particles: self.deck.bed.len(),
+            panel_mass_kg: self.deck.chain.mass_kg,
+            particle_mass_kg: self.deck.particle_mass_kg,
             summary,
+            transfer_summary,
             trace,
             steady_range: (first, end),
             steps,
