@@ -26,7 +26,7 @@ pub struct IdentifyArgs {
     /// End force whose loops give K (Eq. 10) and D (Eq. 12) for the fits: the force
     /// transmitted to the fixed clamp (transfer) or the one the drive applies
     /// (driving-point). Both are printed and written either way.
-    #[arg(long, value_enum, default_value_t = EndForce::Transfer)]
+    #[arg(long, value_enum, default_value_t = EndForce::DrivingPoint)]
     force: EndForce,
     /// Degree of the polynomials k_ez(n), D(n).
     #[arg(long, default_value_t = 2)]
@@ -134,7 +134,7 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
         }
     );
     println!(
-        "{:>5} {:>8} {:>9} {:>6} {:>9} {:>6} {:>9} {:>7} {:>6} {:>9} {:>7} {:>7} {:>9} {:>7} {:>7} {:>8}",
+        "{:>5} {:>8} {:>9} {:>6} {:>9} {:>6} {:>9} {:>7} {:>6} {:>9} {:>9} {:>7} {:>7} {:>9} {:>7} {:>7} {:>8}",
         "n",
         "mass kg",
         "K_tr N/m",
@@ -145,6 +145,7 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
         "D",
         "θ °",
         "k_ez fit",
+        "K sag est",
         "D fit",
         "m kg",
         "c_dz N·s/m",
@@ -154,7 +155,7 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
     );
     for r in &id.rows {
         println!(
-            "{:>5} {:>8.3} {:>9.1} {:>6.3} {:>9.1} {:>6.3} {:>9.1} {:>7.4} {:>6.3} {:>9.1} {:>7.4} {:>7.3} {:>9.2} {:>7.2} {:>7.3} {:>4}/{}",
+            "{:>5} {:>8.3} {:>9.1} {:>6.3} {:>9.1} {:>6.3} {:>9.1} {:>7.4} {:>6.3} {:>9.1} {:>9.1} {:>7.4} {:>7.3} {:>9.2} {:>7.2} {:>7.3} {:>4}/{}",
             r.particles,
             r.particle_mass_kg,
             r.transfer.stiffness_n_per_m,
@@ -165,6 +166,7 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
             r.loss_factor,
             r.loss_angle_deg,
             r.fitted_stiffness_n_per_m,
+            r.estimated_stiffness_n_per_m.unwrap_or(f64::NAN),
             r.fitted_loss_factor,
             r.connected_mass_kg,
             r.damping_n_s_per_m,
@@ -174,6 +176,10 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
             r.particles_below_panel
         );
     }
+    println!(
+        "K sag est: bare K with the sag and bed inertia of each count \
+         (panel::estimate, 1/K = 1/k + (16δ/3L)²/((8/15)mω² − 16T/3L))"
+    );
     println!("k_ez(n) = {}   (Eq. 14)", summary.stiffness_fit);
     println!("D(n)    = {}   (Eq. 17)", summary.loss_factor_fit);
     println!(
@@ -203,7 +209,8 @@ fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<V
          fitted_stiffness_n_per_m,fitted_loss_factor,connected_mass_kg,damping_n_s_per_m,\
          loop_damping_n_s_per_m,transfer_stiffness_n_per_m,transfer_loss_factor,\
          transfer_loss_angle_deg,driving_point_stiffness_n_per_m,driving_point_loss_factor,\
-         driving_point_loss_angle_deg,wall_s,particles_lost,particles_below_panel\n",
+         driving_point_loss_angle_deg,estimated_stiffness_n_per_m,wall_s,particles_lost,\
+         particles_below_panel\n",
     );
     let force = match id.force {
         EndForce::Transfer => "transfer",
@@ -211,7 +218,7 @@ fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<V
     };
     for r in &id.rows {
         csv.push_str(&format!(
-            "{},{},{force},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{force},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             r.particles,
             r.particle_mass_kg,
             r.stiffness_n_per_m,
@@ -228,6 +235,8 @@ fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<V
             r.driving_point.stiffness_n_per_m,
             r.driving_point.loss_factor,
             r.driving_point.loss_angle_deg,
+            r.estimated_stiffness_n_per_m
+                .map_or(String::new(), |k| k.to_string()),
             r.wall_s,
             r.particles_lost,
             r.particles_below_panel

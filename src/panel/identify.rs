@@ -15,11 +15,12 @@ use crate::dem::{DemError, ParticlesConfig};
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
 pub enum EndForce {
     /// The force transmitted to the fixed clamp A (blocked transfer stiffness, ISO
-    /// 10846): what the panel passes on to the frame it is clamped to. The default; see
-    /// docs/panel.md for why.
-    #[default]
+    /// 10846): what the panel passes on to the frame it is clamped to.
     Transfer,
-    /// The force the drive applies at clamp B (driving-point stiffness).
+    /// The force the drive applies at clamp B (driving-point stiffness): the force the
+    /// panel exerts on the frame that moves relative to the other, and the only one
+    /// whose loop area is the energy taken per cycle. The default; see docs/panel.md.
+    #[default]
     DrivingPoint,
 }
 
@@ -73,6 +74,10 @@ pub struct IdentifyRow {
     pub connected_mass_kg: f64,
     /// c_dz = 2 D(n) √(k_ez(n) m) (Eq. 16), N·s/m.
     pub damping_n_s_per_m: f64,
+    /// The sag–bed-inertia estimate of K (`estimate::sag_inertia_stiffness_n_per_m`)
+    /// from the bare panel's K (when a count of 0 was run), this run's mean tension
+    /// and bed mass, N/m.
+    pub estimated_stiffness_n_per_m: Option<f64>,
     /// The Kelvin–Voigt damping whose loop at ω has the measured energy:
     /// c = D K / ω (for small D; DESIGN's Kelvin–Voigt identity), N·s/m.
     pub loop_damping_n_s_per_m: f64,
@@ -139,6 +144,11 @@ pub fn identify(
     let d: Vec<f64> = runs.iter().map(|r| chosen(r).loss_factor).collect();
     let stiffness_fit = PolyFit::fit(&n, &k, degree);
     let loss_factor_fit = PolyFit::fit(&n, &d, degree);
+    let bare = runs
+        .iter()
+        .find(|r| r.particles == 0)
+        .map(|r| chosen(r).stiffness_n_per_m);
+    let span_m = panel.mount_stretch * panel.length_m;
     let sim_s = cfg.settle_s + (cfg.ramp_cycles + cfg.drive_cycles) as f64 * cfg.period_s();
     let rows = runs
         .iter()
@@ -159,6 +169,16 @@ pub fn identify(
                 loss_factor: c.loss_factor,
                 loss_angle_deg: c.loss_angle_deg,
                 fitted_stiffness_n_per_m: kf,
+                estimated_stiffness_n_per_m: bare.map(|k| {
+                    super::estimate::sag_inertia_stiffness_n_per_m(
+                        k,
+                        span_m,
+                        r.mean_tension_n,
+                        r.particle_mass_kg,
+                        super::rig::GRAVITY_M_S2,
+                        cfg.omega_rad_s,
+                    )
+                }),
                 fitted_loss_factor: df,
                 connected_mass_kg: m,
                 damping_n_s_per_m: damping_coefficient(df, kf, m),

@@ -20,6 +20,7 @@
 pub mod chain;
 pub mod config;
 pub mod deck;
+pub mod estimate;
 pub mod fit;
 pub mod identify;
 pub mod rig;

@@ -78,6 +78,8 @@ pub struct RigRun {
     pub trace: Trace,
     /// Sample range of the analysed loops in `trace`.
     pub steady_range: (usize, usize),
+    /// Mean mid-span link tension over the analysed loops, N.
+    pub mean_tension_n: f64,
     /// Particles that left the bed (below the baffles or outside them) by the end.
     pub particles_lost: usize,
     /// Particles below the panel (went through it) by the end.
@@ -233,7 +235,10 @@ impl IdentificationRig {
         let summary = hysteresis::analyse(x, f, &bounds);
         let transfer_summary = hysteresis::analyse(x, f_a, &bounds);
         let end = first + bounds.last().map(|b| b.1).unwrap_or(0);
+        let tension = &trace.channel("tension_mid_n").expect("channel")[first..=end];
+        let mean_tension_n = tension.iter().sum::<f64>() / tension.len().max(1) as f64;
         RigRun {
+            mean_tension_n,
             particles_lost: self.deck.particles_lost(&self.world),
             particles_below_panel: self.deck.particles_below_panel(&self.world),
             particles: self.deck.bed.len(),
