@@ -63,3 +63,30 @@ fn tempdir(name: &str) -> std::path::PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     d
 }
+
+#[test]
+fn old_stand_in_particle_fields_are_rejected_by_name() {
+    let out = tempdir("old_fields");
+    let world = std::env::temp_dir().join(format!(
+        "flipflow_identify_cli_old_{}.ron",
+        std::process::id()
+    ));
+    std::fs::write(
+        &world,
+        "(name: \"old\", identify: (dt_s: 1.0e-4, particle_radii_m: [0.0045]))",
+    )
+    .expect("write");
+    let o = flipflow()
+        .arg("identify")
+        .arg(&world)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .expect("run");
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains(&*world.to_string_lossy()), "{err}");
+    assert!(err.contains("particle_radii_m"), "{err}");
+    assert!(!out.exists());
+    let _ = std::fs::remove_file(&world);
+}

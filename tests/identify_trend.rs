@@ -1,10 +1,16 @@
-//! Identification (§3.3–3.4): with particles on the panel the dynamic stiffness K
-//! (Eq. 10) and the loss angle θ (Eq. 11) rise above the bare panel's, as in the
-//! paper's Fig. 9, and the fitted k_ez(n) (Eq. 14) reproduces each measured K within
-//! 5 %. A short rig (few particles, few cycles); the full run is `flipflow identify
-//! worlds/panel_identify.ron --particles 0,100,400,600,800` (see docs/panel.md).
+//! Identification (§3.3–3.4) on a short rig with `dem` particles: the dynamic stiffness
+//! K (Eq. 10) of the loaded panel rises above the bare panel's from both the
+//! driving-point and the transfer force, and the loss angle θ (Eq. 11) of the
+//! driving-point loop rises with the count, as in the paper's Fig. 9; the linear k_ez(n) (Eq. 14) reproduces every measured K within 5 %; and the
+//! two clamp forces differ by what the two-port identity predicts — the bare panel's
+//! axial inertia m ω²/2, and for a loaded panel far less than the bed's, because the
+//! bed slides on the panel instead of following it along the span (ω² X/2 > μ g).
+//! The full run is `flipflow identify worlds/panel_identify.ron --particles
+//! 0,100,400,600,800` (docs/panel.md).
 
-use flipflow::dem::ParticlesConfig;
+use flipflow::dem::{PAPER_FRICTION_PARTICLE_PANEL, ParticlesConfig};
+use flipflow::panel::estimate::axial_inertia_split_n_per_m;
+use flipflow::panel::rig::GRAVITY_M_S2;
 use flipflow::panel::{EndForce, IdentifyConfig, PanelChainConfig, identify};
 
 #[test]
@@ -14,13 +20,13 @@ fn stiffness_and_loss_angle_rise_with_particles_and_the_fit_reproduces_k() {
         ..Default::default()
     };
     let cfg = IdentifyConfig {
-        settle_s: 0.5,
-        ramp_cycles: 1,
+        settle_s: 0.4,
+        ramp_cycles: 2,
         drive_cycles: 4,
         steady_cycles: 3,
         ..Default::default()
     };
-    let counts = [0, 60, 120, 180];
+    let counts = [0, 100, 300];
     let particles = ParticlesConfig::default();
     let id = identify(
         &panel,
@@ -29,36 +35,70 @@ fn stiffness_and_loss_angle_rise_with_particles_and_the_fit_reproduces_k() {
         &counts,
         1,
         1,
-        EndForce::Transfer,
+        EndForce::DrivingPoint,
         None,
         &|_| {},
     )
     .expect("rig");
     for r in &id.rows {
         eprintln!(
-            "n {:4}: K {:9.1} N/m  D {:.4}  θ {:.3}°  fit {:9.1}",
+            "n {:4}: K_dp {:8.1} θ_dp {:.3}°  K_tr {:8.1} θ_tr {:.3}°  fit {:8.1}  lost {} through {}",
             r.particles,
-            r.stiffness_n_per_m,
-            r.loss_factor,
-            r.loss_angle_deg,
-            r.fitted_stiffness_n_per_m
+            r.driving_point.stiffness_n_per_m,
+            r.driving_point.loss_angle_deg,
+            r.transfer.stiffness_n_per_m,
+            r.transfer.loss_angle_deg,
+            r.fitted_stiffness_n_per_m,
+            r.particles_lost,
+            r.particles_below_panel
         );
     }
-    let bare = &id.rows[0];
-    let loaded = id.rows.last().expect("rows");
-    assert!(loaded.stiffness_n_per_m > bare.stiffness_n_per_m);
-    assert!(loaded.loss_angle_deg > bare.loss_angle_deg);
-    // The bare panel's K is of the order of its small-strain axial stiffness
-    // 4 μ0 w t / L (planar modulus), softened by the Ogden curve at 4 % pretension.
-    let mu0: f64 = flipflow::material::Ogden::table1()
-        .terms
-        .iter()
-        .map(|t| t.mu_pa)
-        .sum();
-    let k_lin = 4.0 * mu0 * panel.cross_section_m2() / panel.length_m;
-    assert!(bare.stiffness_n_per_m > 0.6 * k_lin && bare.stiffness_n_per_m < k_lin);
-    for r in &id.rows {
+    let rows = &id.rows;
+    for r in &rows[1..] {
+        for (loaded, bare) in [
+            (r.driving_point, rows[0].driving_point),
+            (r.transfer, rows[0].transfer),
+        ] {
+            assert!(
+                loaded.stiffness_n_per_m > bare.stiffness_n_per_m,
+                "K at {}",
+                r.particles
+            );
+        }
+        // θ of Eq. 11 from the driving-point loop, whose area is the energy taken per
+        // cycle (the transfer "loop" is a phase lag only; the full run checks it too).
+        let (loaded, bare) = (r.driving_point, rows[0].driving_point);
+        assert!(
+            loaded.loss_angle_deg > bare.loss_angle_deg,
+            "θ at {}",
+            r.particles
+        );
+        assert_eq!(r.particles_below_panel, 0);
+        assert_eq!(r.particles_lost, 0);
+    }
+    assert!(rows[2].driving_point.loss_angle_deg > rows[1].driving_point.loss_angle_deg);
+    for r in rows {
         let err = (r.fitted_stiffness_n_per_m - r.stiffness_n_per_m).abs();
         assert!(err < 0.05 * r.stiffness_n_per_m, "n {}: {err}", r.particles);
     }
+    // Two ports: the bare panel's clamp forces differ by its axial inertia m ω²/2
+    // (uniform stretch: the centre of mass moves half the drive); 10 % covers the
+    // transverse motion the identity leaves out.
+    let split =
+        |i: usize| rows[i].transfer.stiffness_n_per_m - rows[i].driving_point.stiffness_n_per_m;
+    let panel_split = axial_inertia_split_n_per_m(id.panel_mass_kg, cfg.omega_rad_s);
+    eprintln!("bare split {:.1} N/m, m ω²/2 = {panel_split:.1}", split(0));
+    assert!((split(0) - panel_split).abs() < 0.1 * panel_split);
+    // The bed cannot follow the panel along the span: that would need ω² X / 2 of
+    // acceleration, above what friction gives (μ g) ...
+    let needed = cfg.omega_rad_s.powi(2) * cfg.amplitude_m / 2.0;
+    assert!(needed > PAPER_FRICTION_PARTICLE_PANEL * GRAVITY_M_S2);
+    // ... so the loaded split stays far below the one of a bed moving with the panel.
+    let with_bed =
+        axial_inertia_split_n_per_m(id.panel_mass_kg + rows[2].particle_mass_kg, cfg.omega_rad_s);
+    eprintln!(
+        "loaded split {:.1} N/m, with the bed attached {with_bed:.1}",
+        split(2)
+    );
+    assert!(split(2) < 0.25 * with_bed);
 }

@@ -178,7 +178,7 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
     }
     println!(
         "K sag est: bare K with the sag and bed inertia of each count \
-         (panel::estimate, 1/K = 1/k + (16δ/3L)²/((8/15)mω² − 16T/3L))"
+         (panel::estimate, 1/K = 1/k + (16δ/3L)²/(16T/3L − (8/15)mω²))"
     );
     println!("k_ez(n) = {}   (Eq. 14)", summary.stiffness_fit);
     println!("D(n)    = {}   (Eq. 17)", summary.loss_factor_fit);

@@ -12,10 +12,10 @@
 //! it. With the parabolic sag shape φ(x) = 4x(L − x)/L² and its mid-span sag δ as the
 //! coordinate (Rayleigh–Ritz): excess length 8δ²/(3L), generalised load 2W/3,
 //! generalised mass 8m/15, so statically δ = WL/(8T). Linearised about (T, δ) at
-//! frequency ω, the span change x is shared between the elastic stretch T/k and the
-//! sag:
+//! frequency ω, the span change is the elastic stretch dT/k less the length the sag
+//! change takes up, (16δ/(3L)) dδ, with dδ from the bed's equation of motion:
 //!
-//! `1/K = 1/k + (16δ/(3L))² / ((8/15) m ω² − 16T/(3L))`.
+//! `1/K = 1/k + (16δ/(3L))² / (16T/(3L) − (8/15) m ω²)`.
 //!
 //! At ω = 0 this is Irvine's sag softening `1/K = 1/k + W²L/(12T³)`. Below the bed's
 //! bounce resonance ω_b² = 10T/(mL) the sag softens K; **above it the bed's inertia
@@ -55,7 +55,7 @@ pub fn sag_inertia_stiffness_n_per_m(
     let sag = parabolic_sag_m(bed_mass_kg * gravity_m_s2, span_m, tension_n);
     let coupling = 16.0 * sag / (3.0 * span_m);
     let dynamic =
-        8.0 / 15.0 * bed_mass_kg * omega_rad_s * omega_rad_s - 16.0 * tension_n / (3.0 * span_m);
+        16.0 * tension_n / (3.0 * span_m) - 8.0 / 15.0 * bed_mass_kg * omega_rad_s * omega_rad_s;
     1.0 / (1.0 / elastic_n_per_m + coupling * coupling / dynamic)
 }
 
@@ -65,7 +65,7 @@ mod tests {
 
     #[test]
     fn static_limit_is_irvines_sag_softening() {
-        let (k, l, t, m, g) = (30e3, 0.34, 300.0, 4.0, 9.81);
+        let (k, l, t, m, g): (f64, f64, f64, f64, f64) = (30e3, 0.34, 300.0, 4.0, 9.81);
         let w: f64 = m * g;
         let irvine = 1.0 / (1.0 / k + w * w * l / (12.0 * t.powi(3)));
         let got = sag_inertia_stiffness_n_per_m(k, l, t, m, g, 0.0);
@@ -74,7 +74,7 @@ mod tests {
 
     #[test]
     fn softens_below_and_stiffens_above_the_bounce_resonance() {
-        let (k, l, t, m, g) = (30e3, 0.34, 300.0, 4.0, 9.81);
+        let (k, l, t, m, g): (f64, f64, f64, f64, f64) = (30e3, 0.34, 300.0, 4.0, 9.81);
         let bounce = (10.0 * t / (m * l)).sqrt();
         assert!(sag_inertia_stiffness_n_per_m(k, l, t, m, g, 0.5 * bounce) < k);
         assert!(sag_inertia_stiffness_n_per_m(k, l, t, m, g, 2.0 * bounce) > k);
