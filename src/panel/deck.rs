@@ -157,7 +157,10 @@ impl PanelDeck {
         cfg.spawn.z_m = [origin.z - half_w, origin.z + half_w];
         cfg.spawn.y_bottom_m = origin.y + 0.5 * t + SPAWN_CLEARANCE_M;
         let bed = ParticleBed::insert(world, &cfg, seed)?;
-        let particle_mass_kg = bed.bodies.iter().map(|b| world.bodies[*b].mass()).sum();
+        let particle_mass_kg = bed
+            .bodies
+            .iter()
+            .fold(0.0, |m, b| m + world.bodies[*b].mass());
         Ok(Self {
             chain,
             bed,
