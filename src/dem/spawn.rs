@@ -85,7 +85,11 @@ pub fn spawn_particles(
             let found = (0..MAX_TRIES).find_map(|_| {
                 let p = [
                     rng.random_range(s.x_m[0] + r..=s.x_m[1] - r),
-                    rng.random_range(s.y_bottom_m + r..=s.y_bottom_m + height - r),
+                    // `max`: at height = 2 r the range is one point, and rounding
+                    // (e.g. far from y = 0) could make it empty.
+                    rng.random_range(
+                        s.y_bottom_m + r..=(s.y_bottom_m + height - r).max(s.y_bottom_m + r),
+                    ),
                     rng.random_range(s.z_m[0] + r..=s.z_m[1] - r),
                 ];
                 grid.is_free(&placed, p, r, s.gap_m).then_some(p)
