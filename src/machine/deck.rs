@@ -204,14 +204,16 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
     Ok(())
 }
 
-/// Clearance the end walls leave beyond each clamp for clamp B's motion relative to
-/// the walls (which move with the main frame): the largest loop amplitude x0 the
-/// scenario's shear-spring policy allows (25 mm by default), or 2.5 × a fixed x0.
+/// The relative stroke of clamp B the end walls leave room for: the identification
+/// rig's drive amplitude (`identify.amplitude_m`, 9.58 mm by default), so the loaded
+/// machine's bed has the geometry of the bed that was identified. A larger x2 is
+/// harmless: the panel slides under the end walls and never touches them.
 fn stroke_allowance_m(scenario: &Scenario) -> f64 {
-    match scenario.machine.shear_springs.x0_policy {
-        crate::scenario::X0Policy::PreviousPeriod { max_mm, .. } => max_mm * 1e-3,
-        crate::scenario::X0Policy::Fixed { x0_mm } => 2.5 * x0_mm * 1e-3,
-    }
+    scenario
+        .identify
+        .as_ref()
+        .map(|i| i.amplitude_m)
+        .unwrap_or_else(|| crate::panel::IdentifyConfig::default().amplitude_m)
 }
 
 fn apply_x(phys: &mut Physics, links: &Query<&BodyLink>, body: Entity, force_n: f64) {
@@ -341,7 +343,7 @@ fn deck_sense(
         });
         return;
     }
-    let span = deck.deck.span_m;
+    let span = deck.deck.chain.config.mount_stretch * deck.deck.chain.config.length_m;
     let x_lo = deck.deck.chain.origin_m.x - span;
     let x_hi = deck.deck.chain.origin_m.x + 2.0 * span;
     let floor = deck.deck_bottom_y_m - REMOVE_BELOW_M;
