@@ -3,13 +3,20 @@
 //! The tray's deck is the paper's 328 × 150 mm panel scaled by √(n/800), so every
 //! count makes a bed as deep as the paper's 800 particles ([`TrayConfig::for_count`]).
 //! Particles are spawned, left to fall into the vibrated tray for a warm-up, then a
-//! run of steps is timed. Figures: wall milliseconds per step, wall seconds per
-//! simulated second, and microseconds per particle-step (the cost that should stay
-//! flat across counts).
+//! run of steps is timed with the thread's CPU clock (the machine is shared, so wall
+//! time includes other processes). Figures: CPU microseconds per particle-step (the
+//! cost that should stay flat across counts), wall seconds per simulated second and
+//! its inverse, simulated seconds per CPU second, contacts per particle
+//! ([`contact_counts`]), and interleaved A/B ratios ([`ab_cpu_ratio`]) of the settings
+//! that matter at 800 particles.
 
 use std::time::Instant;
 
-use super::{PairwiseMode, ParticlesConfig, Tray, TrayConfig};
+use rapier3d_f64::prelude::{IntegrationParameters, PhysicsWorld};
+
+use super::{
+    DEFAULT_SOLVER_SUBSTEPS, MaterialTag, PairwiseMode, ParticlesConfig, Tray, TrayConfig,
+};
 use crate::bench::Figure;
 
 /// Time step of the settling phase, s: five run steps, stable for spheres falling
@@ -76,8 +83,10 @@ pub const SETTLE_S: f64 = 0.35;
 pub const WARMUP_STEPS: u64 = 50;
 /// Timed steps (0.02 s, a fifth of an excitation period at 70 rad/s).
 pub const TIMED_STEPS: u64 = 100;
-/// Timed steps of the largest count, to keep `flipflow bench` short.
-pub const TIMED_STEPS_LARGE: u64 = 30;
+/// Steps of each side of the substeps A/B at 800 particles: one excitation period
+/// (2π / 70 rad/s / 2e-4 s ≈ 449 steps), so the ratio averages over the bed's flight
+/// and impact phases.
+pub const AB_STEPS: u64 = 450;
 /// Timed steps at `length_unit` = 1 m (each costs ~100× more).
 pub const TIMED_STEPS_METRE: u64 = 3;
 
@@ -170,42 +179,122 @@ pub fn set_length_unit(t: &mut Tray, length_unit_m: f64) {
     ip.length_unit = length_unit_m;
 }
 
-/// Figures of the DEM benchmark (see docs/dem.md): per count, wall seconds per
-/// simulated second, simulated seconds per wall second and CPU microseconds per
-/// particle-step; at 800 particles, the cost of `length_unit` = 1 m and of the
-/// pairwise hooks relative to the recommended setup.
+/// Contacts per particle in the narrow phase, counted over pair ends on particles
+/// (a particle on the deck touching two others has three touching contacts).
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
+pub struct ContactCounts {
+    /// Narrow-phase pairs (broad-phase AABB overlaps, touching or not) per particle.
+    pub pairs_per_particle: f64,
+    /// Pairs with at least one solver contact (touching or within the prediction
+    /// distance) per particle.
+    pub touching_per_particle: f64,
+}
+
+/// Count the contacts of the particles (colliders tagged
+/// [`MaterialTag::Particle`](super::MaterialTag::Particle)) of `world`.
+pub fn contact_counts(world: &PhysicsWorld) -> ContactCounts {
+    let is_particle = |h| {
+        world
+            .colliders
+            .get(h)
+            .is_some_and(|c: &rapier3d_f64::prelude::Collider| {
+                MaterialTag::from_user_data(c.user_data) == MaterialTag::Particle
+            })
+    };
+    let particles = world
+        .colliders
+        .iter()
+        .filter(|(_, c)| MaterialTag::from_user_data(c.user_data) == MaterialTag::Particle)
+        .count();
+    let (mut pairs, mut touching) = (0usize, 0usize);
+    for p in world.narrow_phase.contact_pairs() {
+        let ends = is_particle(p.collider1) as usize + is_particle(p.collider2) as usize;
+        pairs += ends;
+        if p.has_any_active_contact() {
+            touching += ends;
+        }
+    }
+    let n = particles.max(1) as f64;
+    ContactCounts {
+        pairs_per_particle: pairs as f64 / n,
+        touching_per_particle: touching as f64 / n,
+    }
+}
+
+/// Time `steps` steps of `t` in chunks of [`AB_CHUNK_STEPS`], counting contacts
+/// between chunks (outside the timing); the counts are averaged over the chunks.
+pub fn time_steps_counting(t: &mut Tray, steps: u64) -> (TrayTiming, ContactCounts) {
+    let (mut wall, mut cpu, mut done) = (0.0, 0.0, 0);
+    let mut sum = ContactCounts::default();
+    let mut samples = 0.0;
+    while done < steps {
+        let k = AB_CHUNK_STEPS.min(steps - done);
+        let r = time_steps(t, k);
+        wall += r.step_s * k as f64;
+        cpu += r.cpu_step_s * k as f64;
+        done += k;
+        let c = contact_counts(&t.world);
+        sum.pairs_per_particle += c.pairs_per_particle;
+        sum.touching_per_particle += c.touching_per_particle;
+        samples += 1.0;
+    }
+    let mut r = time_steps(t, 0);
+    r.steps = steps;
+    r.step_s = wall / steps.max(1) as f64;
+    r.cpu_step_s = cpu / steps.max(1) as f64;
+    let k = f64::max(samples, 1.0);
+    let mean = ContactCounts {
+        pairs_per_particle: sum.pairs_per_particle / k,
+        touching_per_particle: sum.touching_per_particle / k,
+    };
+    (r, mean)
+}
+
+/// Figures of the DEM benchmark (see docs/dem.md): per count, CPU microseconds per
+/// particle-step, wall seconds per simulated second and its inverse, simulated seconds
+/// per CPU second and the contacts per particle; at 800 particles, the recommended
+/// parameters against rapier's default 4 substeps, `length_unit` = 1 m, the pairwise
+/// hooks and CCD (interleaved A/B).
 pub fn bench_figures() -> Vec<Figure> {
     let mut out = Vec::new();
     for &n in &COUNTS {
         let mut t = warm_tray(n, PairwiseMode::Auto, 1);
-        let steps = if n >= 12_800 {
-            TIMED_STEPS_LARGE
-        } else {
-            TIMED_STEPS
-        };
-        let r = time_steps(&mut t, steps);
+        let (r, c) = time_steps_counting(&mut t, TIMED_STEPS);
         let tag = format!("dem tray, {n} particles, dt {:.0e} s", r.dt_s);
-        out.push(Figure::new(
-            format!("{tag}: wall s per simulated s"),
-            r.wall_per_sim(),
-            "s/s",
-            if n == 800 {
-                "spike: ~5 (bare tray ~1 ms/step)"
-            } else {
-                ""
-            },
-        ));
-        out.push(Figure::new(
-            format!("{tag}: simulated s per wall s"),
-            1.0 / r.wall_per_sim(),
-            "s/s",
-            "",
-        ));
-        out.push(Figure::new(
-            format!("{tag}: CPU per particle-step"),
+        let fig = |what: &str, value: f64, unit: &str, target: &str| {
+            Figure::new(format!("{tag}: {what}"), value, unit, target)
+        };
+        let target_800 = |s: &'static str| if n == 800 { s } else { "" };
+        out.push(fig(
+            "CPU per particle-step",
             r.cpu_step_s / n as f64 * 1e6,
             "µs",
             "flat across counts",
+        ));
+        out.push(fig("wall s per simulated s", r.wall_per_sim(), "s/s", ""));
+        out.push(fig(
+            "simulated s per wall s",
+            1.0 / r.wall_per_sim(),
+            "s/s",
+            target_800(">= 0.15 with the 16-segment panel (issue 6)"),
+        ));
+        out.push(fig(
+            "simulated s per CPU s",
+            r.dt_s / r.cpu_step_s,
+            "s/s",
+            "",
+        ));
+        out.push(fig(
+            "contact pairs per particle",
+            c.pairs_per_particle,
+            "",
+            "",
+        ));
+        out.push(fig(
+            "touching contacts per particle",
+            c.touching_per_particle,
+            "",
+            "",
         ));
         if n == 800 {
             set_length_unit(&mut t, 1.0);
@@ -218,30 +307,50 @@ pub fn bench_figures() -> Vec<Figure> {
             ));
         }
     }
-    {
-        // Same seed, same physics: the hooks set the very coefficients the Max rule
-        // gives, so both trays follow the same trajectory and an interleaved A/B
-        // cancels the phase-to-phase variation and the machine's load.
-        let mut a = warm_tray(800, PairwiseMode::Auto, 1);
-        let mut b = warm_tray(800, PairwiseMode::Hooks, 1);
-        out.push(Figure::new(
-            "dem tray, 800 particles: CPU per step, pairwise hooks over Max rule (A/B)",
-            ab_cpu_ratio(&mut b, &mut a, TIMED_STEPS),
-            "×",
-            "1 (hooks disable contact recycling)",
-        ));
-        // CCD changes the trajectory slightly, so this A/B compares statistically
-        // equal beds from the same start.
-        let mut on = warm_tray(800, PairwiseMode::Auto, 1);
-        let mut off = warm_tray(800, PairwiseMode::Auto, 1);
-        off.world.integration_parameters.max_ccd_substeps = 0;
-        out.push(Figure::new(
-            "dem tray, 800 particles: CPU per step, CCD on over off (A/B)",
-            ab_cpu_ratio(&mut on, &mut off, TIMED_STEPS),
-            "×",
-            "",
-        ));
-    }
+    out.extend(ab_figures());
+    out
+}
+
+/// The interleaved A/B figures at 800 particles.
+fn ab_figures() -> Vec<Figure> {
+    let mut out = Vec::new();
+    // Rapier's default 4 substeps against the recommended ones: the same bed from the
+    // same start, statistically equal afterwards.
+    let mut new = warm_tray(800, PairwiseMode::Auto, 1);
+    let mut old = warm_tray(800, PairwiseMode::Auto, 1);
+    old.world.integration_parameters.num_solver_iterations =
+        IntegrationParameters::default().num_solver_iterations;
+    out.push(Figure::new(
+        format!(
+            "dem tray, 800 particles: CPU per step, {DEFAULT_SOLVER_SUBSTEPS} substeps over rapier's {} (A/B)",
+            IntegrationParameters::default().num_solver_iterations
+        ),
+        ab_cpu_ratio(&mut new, &mut old, AB_STEPS),
+        "×",
+        "0.5 (issue 6: 2× on the particles)",
+    ));
+    // Same seed, same physics: the hooks set the very coefficients the Max rule
+    // gives, so both trays follow the same trajectory and an interleaved A/B
+    // cancels the phase-to-phase variation and the machine's load.
+    let mut a = warm_tray(800, PairwiseMode::Auto, 1);
+    let mut b = warm_tray(800, PairwiseMode::Hooks, 1);
+    out.push(Figure::new(
+        "dem tray, 800 particles: CPU per step, pairwise hooks over Max rule (A/B)",
+        ab_cpu_ratio(&mut b, &mut a, TIMED_STEPS),
+        "×",
+        "1 (hooks disable contact recycling)",
+    ));
+    // CCD changes the trajectory slightly, so this A/B compares statistically
+    // equal beds from the same start.
+    let mut on = warm_tray(800, PairwiseMode::Auto, 1);
+    let mut off = warm_tray(800, PairwiseMode::Auto, 1);
+    off.world.integration_parameters.max_ccd_substeps = 0;
+    out.push(Figure::new(
+        "dem tray, 800 particles: CPU per step, CCD on over off (A/B)",
+        ab_cpu_ratio(&mut on, &mut off, TIMED_STEPS),
+        "×",
+        "",
+    ));
     out
 }
 
@@ -257,4 +366,36 @@ pub fn thread_cpu_s() -> f64 {
         libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts);
     }
     ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dem::{ParticlesConfig, particle_body, particle_world};
+    use rapier3d_f64::prelude::{ColliderBuilder, RigidBodyBuilder, Vector};
+
+    /// Two overlapping balls, one of them on a small slab, and a lone ball: 3 pair
+    /// ends on particles (ball–ball counts twice, ball–slab once) over 3 particles.
+    #[test]
+    fn contact_counts_count_pair_ends_on_particles() {
+        let r = 5e-3;
+        let table = ParticlesConfig::paper().material_table();
+        let mut world = particle_world(1e-5, r, 15.0);
+        world.gravity = Vector::ZERO;
+        let ball = |i| table.collider(ColliderBuilder::ball(r), MaterialTag::Particle, i);
+        for (i, x) in [0.0, 2.0 * r - 1e-5, 1.0].into_iter().enumerate() {
+            world.insert(particle_body([x, 0.0, 0.0]), ball(i as u64));
+        }
+        let ground = world.insert_body(RigidBodyBuilder::fixed());
+        let slab = ColliderBuilder::cuboid(0.5 * r, 1e-3, 0.5 * r).translation(Vector::new(
+            0.0,
+            -r - 1e-3 + 1e-5,
+            0.0,
+        ));
+        world.insert_collider(table.collider(slab, MaterialTag::Panel, 0), Some(ground));
+        world.step();
+        let c = contact_counts(&world);
+        assert_eq!(c.pairs_per_particle, 1.0, "{c:?}");
+        assert_eq!(c.touching_per_particle, 1.0, "{c:?}");
+    }
 }

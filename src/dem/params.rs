@@ -21,12 +21,26 @@
 //! i.e. a contact frequency `1 / (2 t_c) ≈ 3.5 kHz`. The recommended parameters use
 //! that frequency for the constraint softness (still not a Hertz law: E and ν set only
 //! how stiff the soft constraint is). See docs/dem.md for the measured effects.
+//!
+//! Rapier splits each step into `num_solver_iterations` substeps (default 4); the
+//! contact constraints are re-linearised, solved and integrated per substep, while
+//! the broad and narrow phases run once per step. Two substeps of 100 µs at the run's
+//! dt = 2e-4 s still resolve the contact oscillation (period 1/f ≈ 0.29 ms, about three
+//! substeps) and pass every physics test; one substep does not.
 
 use rapier3d_f64::prelude::{IntegrationParameters, PhysicsWorld, RigidBodyBuilder, Vector};
 
 /// Largest particle speed the solver must allow, m/s: the flip-flow panel's snap
 /// reaches ~7 m/s (DESIGN.md §3); twice that leaves room for ejected particles.
 pub const DEFAULT_MAX_SPEED_M_S: f64 = 15.0;
+
+/// Solver substeps per step (rapier's `num_solver_iterations`, default 4). At the
+/// run's dt = 2e-4 s, 2 substeps (h = 100 µs, ~3 per period of the 3.5 kHz contact
+/// softness) keep every physics check of the crate (pairwise friction, restitution,
+/// aperture blocking, screening, deck penetration under a bed) and cost 0.78× per step
+/// of 4 (docs/dem.md); 1 substep (h = 200 µs) lets a screened particle come back up
+/// through an aperture (the screening counter's test fails).
+pub const DEFAULT_SOLVER_SUBSTEPS: usize = 2;
 
 /// Particles' Young's modulus, Pa (§3.2: 1200 MPa).
 pub const PAPER_YOUNG_MODULUS_PA: f64 = 1200e6;
@@ -64,6 +78,11 @@ pub fn hertz_contact_frequency_hz(
 /// - The velocity cap is `max_speed_m_s` whatever the length unit.
 /// - Contact softness (both contact kinds): the Hertz contact frequency of the
 ///   smallest spheres with the paper's density, E and ν at 1 m/s (≈ 3.5 kHz).
+/// - [`DEFAULT_SOLVER_SUBSTEPS`] solver substeps (rapier's default is 4): the
+///   cheapest count that passes the physics tests at dt = 2e-4 s. Everything else
+///   (PGS and stabilization iterations, CCD, contact recycling, friction model,
+///   prediction distance) is rapier's default: none of them lowered the cost further
+///   once the substeps are 2 (docs/dem.md, "Speed").
 pub fn particle_integration_parameters(
     dt_s: f64,
     min_radius_m: f64,
@@ -81,6 +100,7 @@ pub fn particle_integration_parameters(
         dt: dt_s,
         length_unit,
         normalized_max_linear_velocity: max_speed_m_s / length_unit,
+        num_solver_iterations: DEFAULT_SOLVER_SUBSTEPS,
         ..IntegrationParameters::default()
     };
     ip.contact_softness.natural_frequency = f;
@@ -102,5 +122,25 @@ pub fn particle_world(dt_s: f64, min_radius_m: f64, max_speed_m_s: f64) -> Physi
         gravity: Vector::new(0.0, -super::GRAVITY_M_S2, 0.0),
         integration_parameters: particle_integration_parameters(dt_s, min_radius_m, max_speed_m_s),
         ..PhysicsWorld::default()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// At the run's dt the substep samples the contact oscillation at least twice per
+    /// period of the contact softness (one substep of 200 µs does not, and lets a
+    /// screened particle come back up through an aperture).
+    #[test]
+    fn substeps_resolve_the_contact_frequency_at_the_run_dt() {
+        let r = super::super::PAPER_RADII_M[0];
+        let ip = particle_integration_parameters(super::super::DEFAULT_DT_S, r, 15.0);
+        assert_eq!(ip.num_solver_iterations, DEFAULT_SOLVER_SUBSTEPS);
+        let h = ip.dt / ip.num_solver_iterations as f64;
+        let f = ip.contact_softness.natural_frequency;
+        assert!(h * f < 0.5, "h = {h} s, f = {f} Hz");
+        assert_eq!(f, ip.static_contact_softness.natural_frequency);
+        assert_eq!(ip.length_unit, 2.0 * r);
     }
 }
