@@ -1,13 +1,20 @@
-//! Profile harness for the DEM tray (issue 6): time a warmed tray with chosen
-//! integration settings against the defaults (interleaved A/B) and print contacts per
-//! particle and a few physical observables.
+//! Profile harness for the DEM tray (issue 6): an interleaved A/B of a warmed tray
+//! with chosen integration settings (B) against the recommended ones (A), with
+//! contacts per particle and a few physical observables.
 //!
 //! `cargo run --release --example dem_profile -- COUNT STEPS [key=value ...]`
-//! keys: iters, pgs, stab, ccd, recycle (0/1), coulomb (0/1), cluster (0/1),
-//! pred (normalized prediction distance), warm (warmstart coefficient), only (0/1:
-//! time the modified tray alone, no A/B).
+//!
+//! Settings of B: `iters` (substeps), `pgs`, `stab`, `ccd` (max CCD substeps, 0 = off),
+//! `recycle` (0/1), `recycle_d` (normalized recycle distance), `cluster` (0/1),
+//! `coulomb` (0/1), `pred` (normalized prediction distance), `warm` (warm-start
+//! coefficient), `adaptive=1` (adaptive broad-phase margin), `resort=1` (re-insert
+//! the particles in Morton order once).
+//! Modes: `only=1` times B alone and prints rapier's stage split; `phys=1` steps A and
+//! B and prints deck penetration, mean bed height and kinetic energy; `every=K`
+//! re-sorts B every K steps (the re-sort inside B's timing).
+//! Under perf: `perf record ./target/release/examples/dem_profile 800 1500 only=1`.
 
-use flipflow::dem::bench::{ab_cpu_ratio, time_steps, warm_tray};
+use flipflow::dem::bench::{time_steps, warm_tray};
 use flipflow::dem::{PairwiseMode, Tray};
 use rapier3d_f64::prelude::{FrictionModel, IntegrationParameters};
 
@@ -29,7 +36,7 @@ fn apply(ip: &mut IntegrationParameters, key: &str, v: f64) {
         "pred" => ip.normalized_prediction_distance = v,
         "warm" => ip.warmstart_coefficient = v,
         "recycle_d" => ip.normalized_contact_recycle_distance = v,
-        "only" | "adaptive" | "phys" => {}
+        "only" | "adaptive" | "phys" | "resort" | "every" => {}
         _ => panic!("unknown key {key}"),
     }
 }
@@ -74,6 +81,43 @@ fn main() {
         apply(&mut b.world.integration_parameters, k, *v);
     }
     b.world.broad_phase.adaptive_change_detection_margin = flag("adaptive");
+    if flag("resort") {
+        resort(&mut b);
+        b.step();
+    }
+    if let Some(&(_, every)) = kv.iter().find(|(k, _)| k == "every") {
+        let mut a = warm_tray(n, PairwiseMode::Auto, 1);
+        let every = every as u64;
+        let (mut ta, mut tb) = (0.0, 0.0);
+        let mut k = 0;
+        while k < steps {
+            let t0 = flipflow::dem::bench::thread_cpu_s();
+            for j in 0..10 {
+                if (k + j) % every == 0 {
+                    resort(&mut b);
+                }
+                b.step();
+            }
+            let t1 = flipflow::dem::bench::thread_cpu_s();
+            for _ in 0..10 {
+                a.step();
+            }
+            let t2 = flipflow::dem::bench::thread_cpu_s();
+            tb += t1 - t0;
+            ta += t2 - t1;
+            k += 10;
+        }
+        let (pa, _, _, ya) = observe(&a);
+        let (pb, _, _, yb) = observe(&b);
+        println!(
+            "n {n} resort every {every}: B/A cpu {:.3}; A {:.3} us/ps; pairs A {pa:.2} B {pb:.2}; mean_y A {:.1} B {:.1}",
+            tb / ta,
+            ta / steps as f64 / n as f64 * 1e6,
+            ya * 1e3,
+            yb * 1e3
+        );
+        return;
+    }
     if flag("phys") {
         let mut a = warm_tray(n, PairwiseMode::Auto, 1);
         physics(&mut a, &mut b, steps);
@@ -82,6 +126,14 @@ fn main() {
     if only {
         let r = time_steps(&mut b, steps);
         let (pairs, active, pen, y) = observe(&b);
+        let st = &r.stages;
+        println!(
+            "stages (wall): solver {:.0} %, narrow {:.0} %, broad {:.0} %, other {:.0} %",
+            100.0 * st.solver_s / st.step_s,
+            100.0 * st.narrow_phase_s / st.step_s,
+            100.0 * st.broad_phase_s / st.step_s,
+            100.0 * st.other_s() / st.step_s
+        );
         println!(
             "n {n} cpu {:.3} us/particle-step ({:.3} ms/step) pairs/particle {pairs:.2} touching {active:.2} pen {:.1} um mean_y {:.1} mm",
             r.cpu_step_s / n as f64 * 1e6,
@@ -92,13 +144,30 @@ fn main() {
         return;
     }
     let mut a = warm_tray(n, PairwiseMode::Auto, 1);
-    let ratio = ab_cpu_ratio(&mut b, &mut a, steps);
-    let ra = time_steps(&mut a, 10);
+    if flag("resort") {
+        a.step();
+    }
+    let (mut ta, mut tb, mut done, mut b_first) = (0.0, 0.0, 0, true);
+    while done < steps {
+        let k = 10.min(steps - done);
+        if b_first {
+            tb += time_steps(&mut b, k).cpu_step_s * k as f64;
+            ta += time_steps(&mut a, k).cpu_step_s * k as f64;
+        } else {
+            ta += time_steps(&mut a, k).cpu_step_s * k as f64;
+            tb += time_steps(&mut b, k).cpu_step_s * k as f64;
+        }
+        b_first = !b_first;
+        done += k;
+    }
     let (pa, aa, pena, ya) = observe(&a);
     let (pb, ab, penb, yb) = observe(&b);
+    let per = |t: f64| t / steps as f64 / n as f64 * 1e6;
     println!(
-        "n {n} {kv:?}: B/A cpu {ratio:.3}; A {:.3} us/ps; pairs/particle A {pa:.2} B {pb:.2}; touching A {aa:.2} B {ab:.2}; pen um A {:.1} B {:.1}; mean_y mm A {:.1} B {:.1}",
-        ra.cpu_step_s / n as f64 * 1e6,
+        "n {n} {kv:?}: B/A cpu {:.3}; A {:.3} B {:.3} us/ps; pairs/particle A {pa:.2} B {pb:.2}; touching A {aa:.2} B {ab:.2}; pen um A {:.1} B {:.1}; mean_y mm A {:.1} B {:.1}",
+        tb / ta,
+        per(ta),
+        per(tb),
         pena * 1e6,
         penb * 1e6,
         ya * 1e3,
@@ -135,5 +204,58 @@ fn physics(a: &mut Tray, b: &mut Tray, steps: u64) {
             ke / k,
             t.screening.summary().passed_total
         );
+    }
+}
+
+/// Remove every particle and insert it again in Morton order of its current cell, with
+/// its pose and velocities (an experiment: does a fresh memory layout help?).
+fn resort(t: &mut Tray) {
+    use flipflow::dem::{MaterialTag, particle_body};
+    use rapier3d_f64::prelude::ColliderBuilder;
+    let cell = 2.0 * flipflow::dem::PAPER_RADII_M[2];
+    let n = t.bed.len();
+    let states: Vec<_> = t
+        .bed
+        .bodies
+        .iter()
+        .map(|&h| {
+            let b = &t.world.bodies[h];
+            (*b.position(), b.linvel(), b.angvel())
+        })
+        .collect();
+    let key = |i: usize| {
+        let p = states[i].0.translation;
+        let spread = |v: f64| {
+            let mut x = ((v / cell + 1000.0).max(0.0) as u64) & 0x1f_ffff;
+            x = (x | (x << 32)) & 0x1f_0000_0000_ffff;
+            x = (x | (x << 16)) & 0x1f_0000_ff00_00ff;
+            x = (x | (x << 8)) & 0x100f_00f0_0f00_f00f;
+            x = (x | (x << 4)) & 0x10c3_0c30_c30c_30c3;
+            (x | (x << 2)) & 0x1249_2492_4924_9249
+        };
+        spread(p.x) | (spread(p.y) << 1) | (spread(p.z) << 2)
+    };
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by_key(|&i| (key(i), i));
+    // Free the slots from the highest index down, so the LIFO free list hands them
+    // back in ascending order.
+    let mut by_slot: Vec<usize> = (0..n).collect();
+    by_slot.sort_by_key(|&i| std::cmp::Reverse(t.bed.bodies[i].into_raw_parts().0));
+    for &i in &by_slot {
+        t.world.remove_body_with_colliders(t.bed.bodies[i], true);
+    }
+    let density = flipflow::dem::PAPER_DENSITY_KG_M3;
+    for &i in &order {
+        let (pose, v, w) = states[i];
+        let r = t.bed.spawned[i].radius_m;
+        let c = t.bed.table.collider(
+            ColliderBuilder::ball(r).density(density),
+            MaterialTag::Particle,
+            i as u64,
+        );
+        let body = particle_body([0.0; 3]).pose(pose).linvel(v).angvel(w);
+        let (b, h) = t.world.insert(body, c);
+        t.bed.bodies[i] = b;
+        t.bed.colliders[i] = h;
     }
 }

@@ -12,11 +12,10 @@
 
 use std::time::Instant;
 
-use rapier3d_f64::prelude::{IntegrationParameters, PhysicsWorld};
+use rapier3d_f64::prelude::IntegrationParameters;
 
-use super::{
-    DEFAULT_SOLVER_SUBSTEPS, MaterialTag, PairwiseMode, ParticlesConfig, Tray, TrayConfig,
-};
+pub use super::profile::{ContactCounts, StageTimes, contact_counts};
+use super::{DEFAULT_SOLVER_SUBSTEPS, PairwiseMode, ParticlesConfig, Tray, TrayConfig};
 use crate::bench::Figure;
 
 /// Time step of the settling phase, s: five run steps, stable for spheres falling
@@ -41,6 +40,8 @@ pub struct TrayTiming {
     pub cpu_step_s: f64,
     /// Time step, s.
     pub dt_s: f64,
+    /// Mean wall time per step of rapier's stages, s.
+    pub stages: StageTimes,
 }
 
 impl TrayTiming {
@@ -81,12 +82,11 @@ pub const COUNTS: [usize; 4] = [100, 800, 3200, 12_800];
 pub const SETTLE_S: f64 = 0.35;
 /// Untimed vibrated steps after settling.
 pub const WARMUP_STEPS: u64 = 50;
-/// Timed steps (0.02 s, a fifth of an excitation period at 70 rad/s).
-pub const TIMED_STEPS: u64 = 100;
-/// Steps of each side of the substeps A/B at 800 particles: one excitation period
-/// (2π / 70 rad/s / 2e-4 s ≈ 449 steps), so the ratio averages over the bed's flight
-/// and impact phases.
-pub const AB_STEPS: u64 = 450;
+/// Timed steps: one excitation period (2π / 70 rad/s / 2e-4 s ≈ 449 steps). The cost
+/// of a step depends on the phase (a bed in flight has few touching contacts, one
+/// landing has many; 100 steps measured up to 1.3× off the period's mean), so every
+/// count and every A/B side averages over a whole period.
+pub const TIMED_STEPS: u64 = 450;
 /// Timed steps at `length_unit` = 1 m (each costs ~100× more).
 pub const TIMED_STEPS_METRE: u64 = 3;
 
@@ -108,15 +108,18 @@ pub fn warm_tray(count: usize, pairwise: PairwiseMode, seed: u64) -> Tray {
 
 /// Time `steps` steps of `t`.
 pub fn time_steps(t: &mut Tray, steps: u64) -> TrayTiming {
+    let mut stages = StageTimes::default();
     let cpu0 = thread_cpu_s();
     let start = Instant::now();
     for _ in 0..steps {
         t.step();
+        stages.add(&t.world.physics_pipeline.counters);
     }
     let wall = start.elapsed().as_secs_f64();
     let cpu = thread_cpu_s() - cpu0;
     let n = steps.max(1) as f64;
     TrayTiming {
+        stages: stages.scaled(1.0 / n),
         count: t.bed.len(),
         length_unit_m: t.world.integration_parameters.length_unit,
         hooks: t.bed.table.needs_hooks(),
@@ -179,57 +182,17 @@ pub fn set_length_unit(t: &mut Tray, length_unit_m: f64) {
     ip.length_unit = length_unit_m;
 }
 
-/// Contacts per particle in the narrow phase, counted over pair ends on particles
-/// (a particle on the deck touching two others has three touching contacts).
-#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
-pub struct ContactCounts {
-    /// Narrow-phase pairs (broad-phase AABB overlaps, touching or not) per particle.
-    pub pairs_per_particle: f64,
-    /// Pairs with at least one solver contact (touching or within the prediction
-    /// distance) per particle.
-    pub touching_per_particle: f64,
-}
-
-/// Count the contacts of the particles (colliders tagged
-/// [`MaterialTag::Particle`](super::MaterialTag::Particle)) of `world`.
-pub fn contact_counts(world: &PhysicsWorld) -> ContactCounts {
-    let is_particle = |h| {
-        world
-            .colliders
-            .get(h)
-            .is_some_and(|c: &rapier3d_f64::prelude::Collider| {
-                MaterialTag::from_user_data(c.user_data) == MaterialTag::Particle
-            })
-    };
-    let particles = world
-        .colliders
-        .iter()
-        .filter(|(_, c)| MaterialTag::from_user_data(c.user_data) == MaterialTag::Particle)
-        .count();
-    let (mut pairs, mut touching) = (0usize, 0usize);
-    for p in world.narrow_phase.contact_pairs() {
-        let ends = is_particle(p.collider1) as usize + is_particle(p.collider2) as usize;
-        pairs += ends;
-        if p.has_any_active_contact() {
-            touching += ends;
-        }
-    }
-    let n = particles.max(1) as f64;
-    ContactCounts {
-        pairs_per_particle: pairs as f64 / n,
-        touching_per_particle: touching as f64 / n,
-    }
-}
-
 /// Time `steps` steps of `t` in chunks of [`AB_CHUNK_STEPS`], counting contacts
 /// between chunks (outside the timing); the counts are averaged over the chunks.
 pub fn time_steps_counting(t: &mut Tray, steps: u64) -> (TrayTiming, ContactCounts) {
     let (mut wall, mut cpu, mut done) = (0.0, 0.0, 0);
+    let mut stages = StageTimes::default();
     let mut sum = ContactCounts::default();
     let mut samples = 0.0;
     while done < steps {
         let k = AB_CHUNK_STEPS.min(steps - done);
         let r = time_steps(t, k);
+        stages = stages.plus(&r.stages.scaled(k as f64));
         wall += r.step_s * k as f64;
         cpu += r.cpu_step_s * k as f64;
         done += k;
@@ -242,6 +205,7 @@ pub fn time_steps_counting(t: &mut Tray, steps: u64) -> (TrayTiming, ContactCoun
     r.steps = steps;
     r.step_s = wall / steps.max(1) as f64;
     r.cpu_step_s = cpu / steps.max(1) as f64;
+    r.stages = stages.scaled(1.0 / steps.max(1) as f64);
     let k = f64::max(samples, 1.0);
     let mean = ContactCounts {
         pairs_per_particle: sum.pairs_per_particle / k,
@@ -296,6 +260,20 @@ pub fn bench_figures() -> Vec<Figure> {
             "",
             "",
         ));
+        let st = &r.stages;
+        for (what, x) in [
+            ("solver", st.solver_s),
+            ("narrow phase", st.narrow_phase_s),
+            ("broad phase", st.broad_phase_s),
+            ("islands, CCD, update, other", st.other_s()),
+        ] {
+            out.push(fig(
+                &format!("share of a step: {what}"),
+                100.0 * x / st.step_s.max(f64::MIN_POSITIVE),
+                "%",
+                "",
+            ));
+        }
         if n == 800 {
             set_length_unit(&mut t, 1.0);
             let m = time_steps(&mut t, TIMED_STEPS_METRE);
@@ -325,7 +303,7 @@ fn ab_figures() -> Vec<Figure> {
             "dem tray, 800 particles: CPU per step, {DEFAULT_SOLVER_SUBSTEPS} substeps over rapier's {} (A/B)",
             IntegrationParameters::default().num_solver_iterations
         ),
-        ab_cpu_ratio(&mut new, &mut old, AB_STEPS),
+        ab_cpu_ratio(&mut new, &mut old, TIMED_STEPS),
         "×",
         "0.5 (issue 6: 2× on the particles)",
     ));
@@ -366,36 +344,4 @@ pub fn thread_cpu_s() -> f64 {
         libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts);
     }
     ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::dem::{ParticlesConfig, particle_body, particle_world};
-    use rapier3d_f64::prelude::{ColliderBuilder, RigidBodyBuilder, Vector};
-
-    /// Two overlapping balls, one of them on a small slab, and a lone ball: 3 pair
-    /// ends on particles (ball–ball counts twice, ball–slab once) over 3 particles.
-    #[test]
-    fn contact_counts_count_pair_ends_on_particles() {
-        let r = 5e-3;
-        let table = ParticlesConfig::paper().material_table();
-        let mut world = particle_world(1e-5, r, 15.0);
-        world.gravity = Vector::ZERO;
-        let ball = |i| table.collider(ColliderBuilder::ball(r), MaterialTag::Particle, i);
-        for (i, x) in [0.0, 2.0 * r - 1e-5, 1.0].into_iter().enumerate() {
-            world.insert(particle_body([x, 0.0, 0.0]), ball(i as u64));
-        }
-        let ground = world.insert_body(RigidBodyBuilder::fixed());
-        let slab = ColliderBuilder::cuboid(0.5 * r, 1e-3, 0.5 * r).translation(Vector::new(
-            0.0,
-            -r - 1e-3 + 1e-5,
-            0.0,
-        ));
-        world.insert_collider(table.collider(slab, MaterialTag::Panel, 0), Some(ground));
-        world.step();
-        let c = contact_counts(&world);
-        assert_eq!(c.pairs_per_particle, 1.0, "{c:?}");
-        assert_eq!(c.touching_per_particle, 1.0, "{c:?}");
-    }
 }

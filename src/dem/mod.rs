@@ -35,6 +35,7 @@ mod config;
 mod error;
 mod material;
 mod params;
+mod profile;
 mod screening;
 mod spawn;
 mod tray;
