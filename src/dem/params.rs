@@ -37,7 +37,7 @@ pub const DEFAULT_MAX_SPEED_M_S: f64 = 15.0;
 /// Solver substeps per step (rapier's `num_solver_iterations`, default 4). At the
 /// run's dt = 2e-4 s, 2 substeps (h = 100 µs, ~3 per period of the 3.5 kHz contact
 /// softness) keep every physics check of the crate (pairwise friction, restitution,
-/// aperture blocking, screening, deck penetration under a bed) and cost 0.78× per step
+/// aperture blocking, screening, deck penetration under a bed) and cost 0.78–0.91× per step
 /// of 4 (docs/dem.md); 1 substep (h = 200 µs) lets a screened particle come back up
 /// through an aperture (the screening counter's test fails).
 pub const DEFAULT_SOLVER_SUBSTEPS: usize = 2;
