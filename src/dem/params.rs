@@ -37,9 +37,11 @@ pub const DEFAULT_MAX_SPEED_M_S: f64 = 15.0;
 /// Solver substeps per step (rapier's `num_solver_iterations`, default 4). At the
 /// run's dt = 2e-4 s, 2 substeps (h = 100 µs, ~3 per period of the 3.5 kHz contact
 /// softness) keep every physics check of the crate (pairwise friction, restitution,
-/// aperture blocking, screening, deck penetration under a bed) and cost 0.78–0.91× per step
-/// of 4 (docs/dem.md); 1 substep (h = 200 µs) lets a screened particle come back up
-/// through an aperture (the screening counter's test fails).
+/// aperture blocking, screening, deck penetration under a bed) and cost 0.78–0.91×
+/// per step of 4 (docs/dem.md); 1 substep (h = 200 µs) lets a screened particle come
+/// back up through an aperture (the screening counter's test fails). The panel
+/// chain's joint motors were verified at 4 substeps (DESIGN.md §2): a world that adds
+/// the chain should check it at 2 or set `num_solver_iterations` back to 4.
 pub const DEFAULT_SOLVER_SUBSTEPS: usize = 2;
 
 /// Particles' Young's modulus, Pa (§3.2: 1200 MPa).
