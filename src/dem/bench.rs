@@ -3,13 +3,19 @@
 //! The tray's deck is the paper's 328 × 150 mm panel scaled by √(n/800), so every
 //! count makes a bed as deep as the paper's 800 particles ([`TrayConfig::for_count`]).
 //! Particles are spawned, left to fall into the vibrated tray for a warm-up, then a
-//! run of steps is timed. Figures: wall milliseconds per step, wall seconds per
-//! simulated second, and microseconds per particle-step (the cost that should stay
-//! flat across counts).
+//! run of steps is timed with the thread's CPU clock (the machine is shared, so wall
+//! time includes other processes). Figures: CPU microseconds per particle-step (the
+//! cost that should stay flat across counts), wall seconds per simulated second and
+//! its inverse, simulated seconds per CPU second, contacts per particle
+//! ([`contact_counts`]), and interleaved A/B ratios ([`ab_cpu_ratio`]) of the settings
+//! that matter at 800 particles.
 
 use std::time::Instant;
 
-use super::{PairwiseMode, ParticlesConfig, Tray, TrayConfig};
+use rapier3d_f64::prelude::IntegrationParameters;
+
+pub use super::profile::{ContactCounts, StageTimes, contact_counts};
+use super::{DEFAULT_SOLVER_SUBSTEPS, PairwiseMode, ParticlesConfig, Tray, TrayConfig};
 use crate::bench::Figure;
 
 /// Time step of the settling phase, s: five run steps, stable for spheres falling
@@ -34,6 +40,8 @@ pub struct TrayTiming {
     pub cpu_step_s: f64,
     /// Time step, s.
     pub dt_s: f64,
+    /// Mean wall time per step of rapier's stages, s.
+    pub stages: StageTimes,
 }
 
 impl TrayTiming {
@@ -74,10 +82,11 @@ pub const COUNTS: [usize; 4] = [100, 800, 3200, 12_800];
 pub const SETTLE_S: f64 = 0.35;
 /// Untimed vibrated steps after settling.
 pub const WARMUP_STEPS: u64 = 50;
-/// Timed steps (0.02 s, a fifth of an excitation period at 70 rad/s).
-pub const TIMED_STEPS: u64 = 100;
-/// Timed steps of the largest count, to keep `flipflow bench` short.
-pub const TIMED_STEPS_LARGE: u64 = 30;
+/// Timed steps: one excitation period (2π / 70 rad/s / 2e-4 s ≈ 449 steps). The cost
+/// of a step depends on the phase (a bed in flight has few touching contacts, one
+/// landing has many; 100 steps measured up to 1.3× off the period's mean), so every
+/// count and every A/B side averages over a whole period.
+pub const TIMED_STEPS: u64 = 450;
 /// Timed steps at `length_unit` = 1 m (each costs ~100× more).
 pub const TIMED_STEPS_METRE: u64 = 3;
 
@@ -99,15 +108,18 @@ pub fn warm_tray(count: usize, pairwise: PairwiseMode, seed: u64) -> Tray {
 
 /// Time `steps` steps of `t`.
 pub fn time_steps(t: &mut Tray, steps: u64) -> TrayTiming {
+    let mut stages = StageTimes::default();
     let cpu0 = thread_cpu_s();
     let start = Instant::now();
     for _ in 0..steps {
         t.step();
+        stages.add(&t.world.physics_pipeline.counters);
     }
     let wall = start.elapsed().as_secs_f64();
     let cpu = thread_cpu_s() - cpu0;
     let n = steps.max(1) as f64;
     TrayTiming {
+        stages: stages.scaled(1.0 / n),
         count: t.bed.len(),
         length_unit_m: t.world.integration_parameters.length_unit,
         hooks: t.bed.table.needs_hooks(),
@@ -170,43 +182,98 @@ pub fn set_length_unit(t: &mut Tray, length_unit_m: f64) {
     ip.length_unit = length_unit_m;
 }
 
-/// Figures of the DEM benchmark (see docs/dem.md): per count, wall seconds per
-/// simulated second, simulated seconds per wall second and CPU microseconds per
-/// particle-step; at 800 particles, the cost of `length_unit` = 1 m and of the
-/// pairwise hooks relative to the recommended setup.
+/// Time `steps` steps of `t` in chunks of [`AB_CHUNK_STEPS`], counting contacts
+/// between chunks (outside the timing); the counts are averaged over the chunks.
+pub fn time_steps_counting(t: &mut Tray, steps: u64) -> (TrayTiming, ContactCounts) {
+    let (mut wall, mut cpu, mut done) = (0.0, 0.0, 0);
+    let mut stages = StageTimes::default();
+    let mut sum = ContactCounts::default();
+    let mut samples = 0.0;
+    while done < steps {
+        let k = AB_CHUNK_STEPS.min(steps - done);
+        let r = time_steps(t, k);
+        stages = stages.plus(&r.stages.scaled(k as f64));
+        wall += r.step_s * k as f64;
+        cpu += r.cpu_step_s * k as f64;
+        done += k;
+        let c = contact_counts(&t.world);
+        sum.pairs_per_particle += c.pairs_per_particle;
+        sum.touching_per_particle += c.touching_per_particle;
+        samples += 1.0;
+    }
+    let mut r = time_steps(t, 0);
+    r.steps = steps;
+    r.step_s = wall / steps.max(1) as f64;
+    r.cpu_step_s = cpu / steps.max(1) as f64;
+    r.stages = stages.scaled(1.0 / steps.max(1) as f64);
+    let k = f64::max(samples, 1.0);
+    let mean = ContactCounts {
+        pairs_per_particle: sum.pairs_per_particle / k,
+        touching_per_particle: sum.touching_per_particle / k,
+    };
+    (r, mean)
+}
+
+/// Figures of the DEM benchmark (see docs/dem.md): per count, CPU microseconds per
+/// particle-step, wall seconds per simulated second and its inverse, simulated seconds
+/// per CPU second and the contacts per particle; at 800 particles, the recommended
+/// parameters against rapier's default 4 substeps, `length_unit` = 1 m, the pairwise
+/// hooks and CCD (interleaved A/B).
 pub fn bench_figures() -> Vec<Figure> {
     let mut out = Vec::new();
     for &n in &COUNTS {
         let mut t = warm_tray(n, PairwiseMode::Auto, 1);
-        let steps = if n >= 12_800 {
-            TIMED_STEPS_LARGE
-        } else {
-            TIMED_STEPS
-        };
-        let r = time_steps(&mut t, steps);
+        let (r, c) = time_steps_counting(&mut t, TIMED_STEPS);
         let tag = format!("dem tray, {n} particles, dt {:.0e} s", r.dt_s);
-        out.push(Figure::new(
-            format!("{tag}: wall s per simulated s"),
-            r.wall_per_sim(),
-            "s/s",
-            if n == 800 {
-                "spike: ~5 (bare tray ~1 ms/step)"
-            } else {
-                ""
-            },
-        ));
-        out.push(Figure::new(
-            format!("{tag}: simulated s per wall s"),
-            1.0 / r.wall_per_sim(),
-            "s/s",
-            "",
-        ));
-        out.push(Figure::new(
-            format!("{tag}: CPU per particle-step"),
+        let fig = |what: &str, value: f64, unit: &str, target: &str| {
+            Figure::new(format!("{tag}: {what}"), value, unit, target)
+        };
+        let target_800 = |s: &'static str| if n == 800 { s } else { "" };
+        out.push(fig(
+            "CPU per particle-step",
             r.cpu_step_s / n as f64 * 1e6,
             "µs",
             "flat across counts",
         ));
+        out.push(fig("wall s per simulated s", r.wall_per_sim(), "s/s", ""));
+        out.push(fig(
+            "simulated s per wall s",
+            1.0 / r.wall_per_sim(),
+            "s/s",
+            target_800(">= 0.15 with the 16-segment panel (issue 6)"),
+        ));
+        out.push(fig(
+            "simulated s per CPU s",
+            r.dt_s / r.cpu_step_s,
+            "s/s",
+            "",
+        ));
+        out.push(fig(
+            "contact pairs per particle",
+            c.pairs_per_particle,
+            "",
+            "",
+        ));
+        out.push(fig(
+            "touching contacts per particle",
+            c.touching_per_particle,
+            "",
+            "",
+        ));
+        let st = &r.stages;
+        for (what, x) in [
+            ("solver", st.solver_s),
+            ("narrow phase", st.narrow_phase_s),
+            ("broad phase", st.broad_phase_s),
+            ("islands, CCD, update, other", st.other_s()),
+        ] {
+            out.push(fig(
+                &format!("share of a step: {what}"),
+                100.0 * x / st.step_s.max(f64::MIN_POSITIVE),
+                "%",
+                "",
+            ));
+        }
         if n == 800 {
             set_length_unit(&mut t, 1.0);
             let m = time_steps(&mut t, TIMED_STEPS_METRE);
@@ -218,30 +285,50 @@ pub fn bench_figures() -> Vec<Figure> {
             ));
         }
     }
-    {
-        // Same seed, same physics: the hooks set the very coefficients the Max rule
-        // gives, so both trays follow the same trajectory and an interleaved A/B
-        // cancels the phase-to-phase variation and the machine's load.
-        let mut a = warm_tray(800, PairwiseMode::Auto, 1);
-        let mut b = warm_tray(800, PairwiseMode::Hooks, 1);
-        out.push(Figure::new(
-            "dem tray, 800 particles: CPU per step, pairwise hooks over Max rule (A/B)",
-            ab_cpu_ratio(&mut b, &mut a, TIMED_STEPS),
-            "×",
-            "1 (hooks disable contact recycling)",
-        ));
-        // CCD changes the trajectory slightly, so this A/B compares statistically
-        // equal beds from the same start.
-        let mut on = warm_tray(800, PairwiseMode::Auto, 1);
-        let mut off = warm_tray(800, PairwiseMode::Auto, 1);
-        off.world.integration_parameters.max_ccd_substeps = 0;
-        out.push(Figure::new(
-            "dem tray, 800 particles: CPU per step, CCD on over off (A/B)",
-            ab_cpu_ratio(&mut on, &mut off, TIMED_STEPS),
-            "×",
-            "",
-        ));
-    }
+    out.extend(ab_figures());
+    out
+}
+
+/// The interleaved A/B figures at 800 particles.
+fn ab_figures() -> Vec<Figure> {
+    let mut out = Vec::new();
+    // Rapier's default 4 substeps against the recommended ones: the same bed from the
+    // same start, statistically equal afterwards.
+    let mut new = warm_tray(800, PairwiseMode::Auto, 1);
+    let mut old = warm_tray(800, PairwiseMode::Auto, 1);
+    old.world.integration_parameters.num_solver_iterations =
+        IntegrationParameters::default().num_solver_iterations;
+    out.push(Figure::new(
+        format!(
+            "dem tray, 800 particles: CPU per step, {DEFAULT_SOLVER_SUBSTEPS} substeps over rapier's {} (A/B)",
+            IntegrationParameters::default().num_solver_iterations
+        ),
+        ab_cpu_ratio(&mut new, &mut old, TIMED_STEPS),
+        "×",
+        "0.5 (issue 6: 2× on the particles)",
+    ));
+    // Same seed, same physics: the hooks set the very coefficients the Max rule
+    // gives, so both trays follow the same trajectory and an interleaved A/B
+    // cancels the phase-to-phase variation and the machine's load.
+    let mut a = warm_tray(800, PairwiseMode::Auto, 1);
+    let mut b = warm_tray(800, PairwiseMode::Hooks, 1);
+    out.push(Figure::new(
+        "dem tray, 800 particles: CPU per step, pairwise hooks over Max rule (A/B)",
+        ab_cpu_ratio(&mut b, &mut a, TIMED_STEPS),
+        "×",
+        "1 (hooks disable contact recycling)",
+    ));
+    // CCD changes the trajectory slightly, so this A/B compares statistically
+    // equal beds from the same start.
+    let mut on = warm_tray(800, PairwiseMode::Auto, 1);
+    let mut off = warm_tray(800, PairwiseMode::Auto, 1);
+    off.world.integration_parameters.max_ccd_substeps = 0;
+    out.push(Figure::new(
+        "dem tray, 800 particles: CPU per step, CCD on over off (A/B)",
+        ab_cpu_ratio(&mut on, &mut off, TIMED_STEPS),
+        "×",
+        "",
+    ));
     out
 }
 
