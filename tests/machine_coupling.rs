@@ -2,7 +2,7 @@
 //! - the staggered coupling conserves x momentum: frames and deck contents together
 //!   change momentum by the exciter's and support springs' impulses only (up to the
 //!   one step the deck's force is applied late);
-//! - a bare pretensioned panel standing for C identical panels moves the frames like
+//! - a bare pretensioned panel standing for 10 identical panels moves the frames like
 //!   the lumped model with the panel element k_ez = C·P'(λ)·A/L (the chain's
 //!   small-amplitude stiffness from the Ogden planar law), c_dz = 0;
 //! - the same scenario and seed give identical traces;
@@ -86,7 +86,7 @@ fn frames_and_deck_change_momentum_by_the_external_impulse_only() {
 
 #[test]
 fn a_bare_panel_moves_the_frames_like_its_lumped_stiffness() {
-    let copies = 40.0;
+    let copies = 10.0;
     let mut s = loaded(0);
     s.solver.duration_s = 6.0;
     s.testbed.panel_chain_copies = copies as u32;
@@ -118,7 +118,7 @@ fn a_bare_panel_moves_the_frames_like_its_lumped_stiffness() {
     let without = testbed::compare_traces(&lumped, &lumped_trace, &bare_trace).unwrap();
     assert!(
         without.x2.amplitude_diff_pct() > 50.0,
-        "40 panels change x2: {:+.1} %",
+        "10 panels change x2: {:+.1} %",
         without.x2.amplitude_diff_pct()
     );
 }

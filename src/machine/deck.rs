@@ -140,6 +140,7 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
         ),
         ..Default::default()
     };
+    deck_world.integration_parameters.num_solver_iterations = config.deck_solver_substeps as usize;
     let deck = PanelDeck::build(
         &mut deck_world,
         panel,

@@ -47,6 +47,10 @@ pub struct TestbedConfig {
     /// for. Its forces on the frames are multiplied by this (1: the paper's single
     /// panel element k_ez, c_dz).
     pub panel_chain_copies: u32,
+    /// With a `panel_chain`: rapier solver substeps of the deck's world (the panel and
+    /// particles). 4, as in the identification rig: with 2 the bare chain's stiffness on
+    /// the frames is off by ~15 % (docs/machine.md).
+    pub deck_solver_substeps: u32,
 }
 
 impl Default for TestbedConfig {
@@ -66,6 +70,7 @@ impl Default for TestbedConfig {
             floating_frame_size_m: [3.0, 0.3, 2.0],
             floating_frame_offset_m: [0.0, 0.75, 0.0],
             panel_chain_copies: 1,
+            deck_solver_substeps: 4,
         }
     }
 }
@@ -120,6 +125,9 @@ impl TestbedConfig {
                 0.0,
                 "must be at least 1 (the simulated panel itself)",
             ));
+        }
+        if self.deck_solver_substeps == 0 {
+            return Err(v("testbed.deck_solver_substeps", 0.0, "must be at least 1"));
         }
         if self.solver_iterations == 0 {
             return Err(v("testbed.solver_iterations", 0.0, "must be at least 1"));
