@@ -48,6 +48,10 @@ pub struct MachineTiming {
     pub wall_per_sim: f64,
     /// Thread CPU time per step, s.
     pub cpu_step_s: f64,
+    /// Wall time per step, s.
+    pub step_s: f64,
+    /// Rapier's stages in the deck's world per step (wall clock).
+    pub deck_stages: crate::dem::bench::StageTimes,
 }
 
 /// Build, settle and time the machine with `count` particles for `steps` steps.
@@ -58,18 +62,30 @@ pub fn time_machine(count: usize, steps: u64) -> anyhow::Result<MachineTiming> {
     for _ in 0..(SETTLE_S / DT_S).round() as u64 {
         tb.step()?;
     }
+    tb.world_mut()
+        .resource_mut::<super::DeckState>()
+        .world
+        .physics_pipeline
+        .counters
+        .enable();
+    let mut stages = crate::dem::bench::StageTimes::default();
     let wall = Instant::now();
     let cpu = thread_cpu_s();
     for _ in 0..steps {
         tb.step()?;
+        let d = tb.world().resource::<super::DeckState>();
+        stages.add(&d.world.physics_pipeline.counters);
     }
     let cpu = thread_cpu_s() - cpu;
     let wall = wall.elapsed().as_secs_f64();
+    let n = steps as f64;
     Ok(MachineTiming {
         count,
         steps,
-        wall_per_sim: wall / (steps as f64 * DT_S),
-        cpu_step_s: cpu / steps as f64,
+        wall_per_sim: wall / (n * DT_S),
+        cpu_step_s: cpu / n,
+        step_s: wall / n,
+        deck_stages: stages.scaled(1.0 / n),
     })
 }
 
@@ -101,6 +117,20 @@ pub fn bench_figures() -> anyhow::Result<Vec<Figure>> {
             t.cpu_step_s / n as f64 * 1e6,
             "µs",
             "flat across counts",
+        ));
+        let st = &t.deck_stages;
+        let pct = |x: f64| 100.0 * x / t.step_s;
+        out.push(Figure::new(
+            format!("{tag}: step split"),
+            pct(st.solver_s),
+            "% solver",
+            format!(
+                "narrow phase {:.0} %, broad phase {:.0} %, other rapier {:.0} %, outside the deck's rapier step (frames, springs, coupling, screening) {:.0} %",
+                pct(st.narrow_phase_s),
+                pct(st.broad_phase_s),
+                pct(st.other_s()),
+                pct((t.step_s - st.step_s).max(0.0))
+            ),
         ));
     }
     Ok(out)
