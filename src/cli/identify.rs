@@ -28,6 +28,10 @@ pub struct IdentifyArgs {
     /// (driving-point). Both are printed and written either way.
     #[arg(long, value_enum, default_value_t = EndForce::DrivingPoint)]
     force: EndForce,
+    /// Runs per particle count with different beds (default: the world's
+    /// identify.replicates); K, D, θ are their means.
+    #[arg(long)]
+    replicates: Option<u32>,
     /// Degree of the polynomials k_ez(n), D(n).
     #[arg(long, default_value_t = 2)]
     degree: usize,
@@ -61,9 +65,15 @@ struct Summary<'a> {
 pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
     let s = args.scenario.load()?;
     let origin = s.origin();
-    let Some(cfg) = s.identify.clone() else {
+    let Some(mut cfg) = s.identify.clone() else {
         bail!("{origin}: no `identify: (...)` block; see worlds/panel_identify.ron");
     };
+    if let Some(r) = args.replicates {
+        if r == 0 {
+            bail!("--replicates 0: at least one run per particle count");
+        }
+        cfg.replicates = r;
+    }
     let pc = s.panel_chain.clone().unwrap_or_default();
     let counts = if args.particles.is_empty() {
         vec![s.particles.count]
@@ -76,7 +86,11 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
         bail!("--connected-mass-kg {m}: must be a positive mass in kg");
     }
     let m = args.connected_mass_kg;
-    let pb = progress(counts.len() as u64, "identify");
+    let runs: u64 = counts
+        .iter()
+        .map(|&n| if n == 0 { 1 } else { cfg.replicates as u64 })
+        .sum();
+    let pb = progress(runs, "identify");
     let id = panel::identify(
         &pc,
         &cfg,
@@ -127,14 +141,18 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
         pc.mount_stretch
     );
     println!(
-        "K, D, θ from the {} force (--force); the other is shown as K_dp/θ_dp or K_tr/θ_tr",
+        "K, D, θ from the {} force (--force); the other is shown as K_dp/θ_dp or K_tr/θ_tr; \
+         means over {} bed(s) per count (seeds {}…{}), ±: their standard deviation",
         match id.force {
             EndForce::Transfer => "transfer (fixed clamp A)",
             EndForce::DrivingPoint => "driving-point (driven clamp B)",
-        }
+        },
+        cfg.replicates,
+        s.seed,
+        s.seed + cfg.replicates as u64 - 1
     );
     println!(
-        "{:>5} {:>8} {:>9} {:>6} {:>9} {:>6} {:>9} {:>7} {:>6} {:>9} {:>9} {:>7} {:>7} {:>9} {:>7} {:>7} {:>8}",
+        "{:>5} {:>8} {:>9} {:>6} {:>9} {:>6} {:>9} {:>6} {:>7} {:>6} {:>5} {:>9} {:>9} {:>7} {:>7} {:>9} {:>7} {:>7} {:>8}",
         "n",
         "mass kg",
         "K_tr N/m",
@@ -142,8 +160,10 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
         "K_dp N/m",
         "θ_dp °",
         "K N/m",
+        "±",
         "D",
         "θ °",
+        "±",
         "k_ez fit",
         "K sag est",
         "D fit",
@@ -155,7 +175,7 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
     );
     for r in &id.rows {
         println!(
-            "{:>5} {:>8.3} {:>9.1} {:>6.3} {:>9.1} {:>6.3} {:>9.1} {:>7.4} {:>6.3} {:>9.1} {:>9.1} {:>7.4} {:>7.3} {:>9.2} {:>7.2} {:>7.3} {:>4}/{}",
+            "{:>5} {:>8.3} {:>9.1} {:>6.3} {:>9.1} {:>6.3} {:>9.1} {:>6.1} {:>7.4} {:>6.3} {:>5.2} {:>9.1} {:>9.1} {:>7.4} {:>7.3} {:>9.2} {:>7.2} {:>7.3} {:>4}/{}",
             r.particles,
             r.particle_mass_kg,
             r.transfer.stiffness_n_per_m,
@@ -163,8 +183,10 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
             r.driving_point.stiffness_n_per_m,
             r.driving_point.loss_angle_deg,
             r.stiffness_n_per_m,
+            r.stiffness_std_n_per_m,
             r.loss_factor,
             r.loss_angle_deg,
+            r.loss_angle_std_deg,
             r.fitted_stiffness_n_per_m,
             r.estimated_stiffness_n_per_m.unwrap_or(f64::NAN),
             r.fitted_loss_factor,
@@ -210,7 +232,7 @@ fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<V
          loop_damping_n_s_per_m,transfer_stiffness_n_per_m,transfer_loss_factor,\
          transfer_loss_angle_deg,driving_point_stiffness_n_per_m,driving_point_loss_factor,\
          driving_point_loss_angle_deg,estimated_stiffness_n_per_m,wall_s,particles_lost,\
-         particles_below_panel\n",
+         particles_below_panel,replicates,stiffness_std_n_per_m,loss_angle_std_deg\n",
     );
     let force = match id.force {
         EndForce::Transfer => "transfer",
@@ -218,7 +240,7 @@ fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<V
     };
     for r in &id.rows {
         csv.push_str(&format!(
-            "{},{},{force},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{force},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
             r.particles,
             r.particle_mass_kg,
             r.stiffness_n_per_m,
@@ -239,7 +261,10 @@ fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<V
                 .map_or(String::new(), |k| k.to_string()),
             r.wall_s,
             r.particles_lost,
-            r.particles_below_panel
+            r.particles_below_panel,
+            r.replicates,
+            r.stiffness_std_n_per_m,
+            r.loss_angle_std_deg
         ));
     }
     let path = dir.join("identify.csv");

@@ -205,6 +205,10 @@ pub struct IdentifyConfig {
     pub solver_iterations: u32,
     /// Samples per drive period kept in the trace.
     pub samples_per_period: u32,
+    /// Runs per particle count with different particle beds (seeds `seed`, `seed` + 1,
+    /// …); K, D and θ are their means, and their spread is reported. A bed of DEM
+    /// particles is one random arrangement: single runs scatter by ~0.5 % in K.
+    pub replicates: u32,
 }
 
 impl Default for IdentifyConfig {
@@ -220,6 +224,7 @@ impl Default for IdentifyConfig {
             dt_s: 1.0e-4,
             solver_iterations: 4,
             samples_per_period: 200,
+            replicates: 1,
         }
     }
 }
@@ -267,6 +272,9 @@ impl IdentifyConfig {
         }
         if self.solver_iterations == 0 {
             return Err(v("identify.solver_iterations", 0.0, "must be at least 1"));
+        }
+        if self.replicates == 0 {
+            return Err(v("identify.replicates", 0.0, "must be at least 1"));
         }
         if self.samples_per_period < 16 {
             return Err(v(

@@ -1,7 +1,8 @@
-//! [`identify`]: the §3.3–3.4 identification — one rig run per particle count (in
-//! parallel with rayon, one run per thread: rapier's own threading is slower on two
-//! cores), K, D, θ of each from both the driving-point and the transfer force, and the
-//! fits k_ez(n), D(n), c_dz(n) (Eqs. 14–17) of the force chosen by [`EndForce`].
+//! [`identify`]: the §3.3–3.4 identification — `replicates` rig runs per particle count
+//! with different beds (in parallel with rayon, one run per thread: rapier's own
+//! threading is slower on two cores), K, D, θ of each from both the driving-point and
+//! the transfer force averaged over the replicates, and the fits k_ez(n), D(n), c_dz(n)
+//! (Eqs. 14–17) of the force chosen by [`EndForce`].
 
 use rayon::prelude::*;
 
@@ -35,6 +36,29 @@ pub struct LoopFigures {
     pub loss_angle_deg: f64,
 }
 
+impl LoopFigures {
+    /// The mean of `figures` (not empty).
+    fn mean(figures: &[LoopFigures]) -> Self {
+        let n = figures.len() as f64;
+        let avg = |f: &dyn Fn(&LoopFigures) -> f64| figures.iter().map(f).sum::<f64>() / n;
+        Self {
+            stiffness_n_per_m: avg(&|f| f.stiffness_n_per_m),
+            loss_factor: avg(&|f| f.loss_factor),
+            loss_angle_deg: avg(&|f| f.loss_angle_deg),
+        }
+    }
+}
+
+/// Sample standard deviation of `x` (0 for fewer than two values).
+fn sample_std(x: &[f64]) -> f64 {
+    if x.len() < 2 {
+        return 0.0;
+    }
+    let n = x.len() as f64;
+    let m = x.iter().sum::<f64>() / n;
+    (x.iter().map(|v| (v - m).powi(2)).sum::<f64>() / (n - 1.0)).sqrt()
+}
+
 impl From<&HysteresisSummary> for LoopFigures {
     fn from(s: &HysteresisSummary) -> Self {
         Self {
@@ -50,16 +74,22 @@ impl From<&HysteresisSummary> for LoopFigures {
 pub struct IdentifyRow {
     /// Particle count n.
     pub particles: usize,
-    /// Particle mass, kg.
+    /// Particle mass (of the first replicate's bed), kg.
     pub particle_mass_kg: f64,
-    /// Particles that left the bed during the run (should be 0).
+    /// Runs averaged (beds with seeds `seed` … `seed + replicates − 1`).
+    pub replicates: usize,
+    /// Particles that left the bed during the runs (all replicates; should be 0).
     pub particles_lost: usize,
-    /// Particles below the panel at the end (went through it; should be 0).
+    /// Particles below the panel at the end (all replicates; should be 0).
     pub particles_below_panel: usize,
-    /// K, D, θ from the driving-point force (clamp B).
+    /// K, D, θ from the driving-point force (clamp B), mean over the replicates.
     pub driving_point: LoopFigures,
-    /// K, D, θ from the transfer force (clamp A).
+    /// K, D, θ from the transfer force (clamp A), mean over the replicates.
     pub transfer: LoopFigures,
+    /// Sample standard deviation of the chosen force's K over the replicates, N/m.
+    pub stiffness_std_n_per_m: f64,
+    /// Sample standard deviation of the chosen force's θ over the replicates, degrees.
+    pub loss_angle_std_deg: f64,
     /// Dynamic stiffness K (Eq. 10) of the chosen end force, N/m.
     pub stiffness_n_per_m: f64,
     /// Loss factor D (Eq. 12) of the chosen end force.
@@ -81,7 +111,7 @@ pub struct IdentifyRow {
     /// The Kelvin–Voigt damping whose loop at ω has the measured energy:
     /// c = D K / ω (for small D; DESIGN's Kelvin–Voigt identity), N·s/m.
     pub loop_damping_n_s_per_m: f64,
-    /// Wall time of the run, s.
+    /// Wall time of the runs (all replicates), s.
     pub wall_s: f64,
     /// Simulated seconds per wall second.
     pub speed: f64,
@@ -102,13 +132,14 @@ pub struct Identification {
     pub connected_mass_kg: Option<f64>,
     /// Panel mass, kg.
     pub panel_mass_kg: f64,
-    /// The runs (traces for the loop plots).
+    /// The first replicate's run of each count (traces for the loop plots).
     #[serde(skip)]
     pub runs: Vec<RigRun>,
 }
 
-/// Run the rig for each count in `counts` (overriding `particles.count`) with `seed`,
-/// take K and D from `force`, fit with polynomials of `degree`. `connected_mass_kg` is
+/// Run the rig `cfg.replicates` times for each count in `counts` (overriding
+/// `particles.count`) with seeds `seed`, `seed + 1`, …, take K and D from `force`
+/// (means over the replicates), fit with polynomials of `degree`. `connected_mass_kg` is
 /// the m of Eq. 16; `None` takes the mass the panel carries, panel + particles of each
 /// count. `on_done` is called after each run (progress).
 #[allow(clippy::too_many_arguments)]
@@ -123,9 +154,16 @@ pub fn identify(
     connected_mass_kg: Option<f64>,
     on_done: &(dyn Fn(usize) + Sync),
 ) -> Result<Identification, DemError> {
-    let runs: Vec<RigRun> = counts
+    let reps = cfg.replicates.max(1) as usize;
+    // Without particles every replicate is the same run: one is enough.
+    let reps_of = |n: usize| if n == 0 { 1 } else { reps };
+    let jobs: Vec<(usize, u64)> = counts
+        .iter()
+        .flat_map(|&n| (0..reps_of(n) as u64).map(move |r| (n, seed + r)))
+        .collect();
+    let all: Vec<RigRun> = jobs
         .par_iter()
-        .map(|&n| {
+        .map(|&(n, seed)| {
             let p = ParticlesConfig {
                 count: n,
                 ..particles.clone()
@@ -135,36 +173,59 @@ pub fn identify(
             Ok(run)
         })
         .collect::<Result<_, DemError>>()?;
+    let mut groups: Vec<&[RigRun]> = Vec::with_capacity(counts.len());
+    let mut start = 0;
+    for &n in counts {
+        groups.push(&all[start..start + reps_of(n)]);
+        start += reps_of(n);
+    }
     let chosen = |r: &RigRun| match force {
         EndForce::Transfer => LoopFigures::from(&r.transfer_summary),
         EndForce::DrivingPoint => LoopFigures::from(&r.summary),
     };
-    let n: Vec<f64> = runs.iter().map(|r| r.particles as f64).collect();
-    let k: Vec<f64> = runs.iter().map(|r| chosen(r).stiffness_n_per_m).collect();
-    let d: Vec<f64> = runs.iter().map(|r| chosen(r).loss_factor).collect();
+    let mean_of = |g: &[RigRun], f: &dyn Fn(&RigRun) -> LoopFigures| {
+        LoopFigures::mean(&g.iter().map(f).collect::<Vec<_>>())
+    };
+    let n: Vec<f64> = groups.iter().map(|g| g[0].particles as f64).collect();
+    let k: Vec<f64> = groups
+        .iter()
+        .map(|g| mean_of(g, &chosen).stiffness_n_per_m)
+        .collect();
+    let d: Vec<f64> = groups
+        .iter()
+        .map(|g| mean_of(g, &chosen).loss_factor)
+        .collect();
     let stiffness_fit = PolyFit::fit(&n, &k, degree);
     let loss_factor_fit = PolyFit::fit(&n, &d, degree);
-    let bare = runs
+    let bare = groups
         .iter()
-        .find(|r| r.particles == 0)
-        .map(|r| chosen(r).stiffness_n_per_m);
+        .find(|g| g[0].particles == 0)
+        .map(|g| mean_of(g, &chosen).stiffness_n_per_m);
     let span_m = panel.mount_stretch * panel.length_m;
     let sim_s = cfg.settle_s + (cfg.ramp_cycles + cfg.drive_cycles) as f64 * cfg.period_s();
-    let rows = runs
+    let rows = groups
         .iter()
-        .map(|r| {
+        .map(|g| {
+            let r = &g[0];
             let n = r.particles as f64;
             let kf = stiffness_fit.eval(n);
             let df = loss_factor_fit.eval(n);
             let m = connected_mass_kg.unwrap_or(r.panel_mass_kg + r.particle_mass_kg);
-            let c = chosen(r);
+            let c = mean_of(g, &chosen);
+            let mean_tension = g.iter().map(|r| r.mean_tension_n).sum::<f64>() / g.len() as f64;
+            let wall_s: f64 = g.iter().map(|r| r.wall_s).sum();
+            let ks: Vec<f64> = g.iter().map(|r| chosen(r).stiffness_n_per_m).collect();
+            let th: Vec<f64> = g.iter().map(|r| chosen(r).loss_angle_deg).collect();
             IdentifyRow {
                 particles: r.particles,
                 particle_mass_kg: r.particle_mass_kg,
-                particles_lost: r.particles_lost,
-                particles_below_panel: r.particles_below_panel,
-                driving_point: LoopFigures::from(&r.summary),
-                transfer: LoopFigures::from(&r.transfer_summary),
+                replicates: g.len(),
+                particles_lost: g.iter().map(|r| r.particles_lost).sum(),
+                particles_below_panel: g.iter().map(|r| r.particles_below_panel).sum(),
+                driving_point: mean_of(g, &|r| LoopFigures::from(&r.summary)),
+                transfer: mean_of(g, &|r| LoopFigures::from(&r.transfer_summary)),
+                stiffness_std_n_per_m: sample_std(&ks),
+                loss_angle_std_deg: sample_std(&th),
                 stiffness_n_per_m: c.stiffness_n_per_m,
                 loss_factor: c.loss_factor,
                 loss_angle_deg: c.loss_angle_deg,
@@ -173,7 +234,7 @@ pub fn identify(
                     super::estimate::sag_inertia_stiffness_n_per_m(
                         k,
                         span_m,
-                        r.mean_tension_n,
+                        mean_tension,
                         r.particle_mass_kg,
                         super::rig::GRAVITY_M_S2,
                         cfg.omega_rad_s,
@@ -183,10 +244,24 @@ pub fn identify(
                 connected_mass_kg: m,
                 damping_n_s_per_m: damping_coefficient(df, kf, m),
                 loop_damping_n_s_per_m: c.loss_factor * c.stiffness_n_per_m / cfg.omega_rad_s,
-                wall_s: r.wall_s,
-                speed: sim_s / r.wall_s,
+                wall_s,
+                speed: sim_s * g.len() as f64 / wall_s,
             }
         })
+        .collect();
+    let firsts: Vec<usize> = counts
+        .iter()
+        .scan(0, |at, &n| {
+            let i = *at;
+            *at += reps_of(n);
+            Some(i)
+        })
+        .collect();
+    let runs: Vec<RigRun> = all
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| firsts.contains(i))
+        .map(|(_, r)| r)
         .collect();
     Ok(Identification {
         force,
