@@ -130,23 +130,19 @@ fn the_loaded_machine_is_deterministic() {
     let (a, da, _) = run();
     let (b, db, _) = run();
     assert!(a.len() > 300);
+    assert_bit_equal(&a, &b, "frames");
+    assert_bit_equal(&da, &db, "deck");
+}
+
+fn assert_bit_equal(a: &flipflow::trace::Trace, b: &flipflow::trace::Trace, what: &str) {
+    assert_eq!(a.len(), b.len());
     for (x, y) in a.channels.iter().zip(&b.channels) {
         assert!(
             x.values
                 .iter()
                 .zip(&y.values)
                 .all(|(p, q)| p.to_bits() == q.to_bits()),
-            "frames channel {} differs between runs",
-            x.name
-        );
-    }
-    for (x, y) in da.channels.iter().zip(&db.channels) {
-        assert!(
-            x.values
-                .iter()
-                .zip(&y.values)
-                .all(|(p, q)| p.to_bits() == q.to_bits()),
-            "deck channel {} differs between runs",
+            "{what} channel {} differs between runs",
             x.name
         );
     }

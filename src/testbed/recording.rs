@@ -229,15 +229,7 @@ impl TestbedRecording {
         entities.extend(spring_lines(bodies, stamp));
         self.rec
             .log(&mut self.tf, t_s, &FrameTransforms { transforms })?;
-        self.rec.log(
-            &mut self.scene,
-            t_s,
-            &SceneUpdate {
-                deletions: Vec::new(),
-                entities,
-            },
-        )?;
-        Ok(())
+        self.log_scene_entities(t_s, entities)
     }
 
     /// Add a numeric topic (a `flipflow.*` message of one double per field) to the
