@@ -140,7 +140,10 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
         ),
         ..Default::default()
     };
-    deck_world.integration_parameters.num_solver_iterations = config.deck_solver_substeps as usize;
+    let ip = &mut deck_world.integration_parameters;
+    ip.num_solver_iterations = config.deck_solver_substeps as usize;
+    ip.contact_softness.natural_frequency *= config.deck_contact_frequency_scale;
+    ip.static_contact_softness.natural_frequency *= config.deck_contact_frequency_scale;
     let deck = PanelDeck::build(
         &mut deck_world,
         panel,

@@ -51,6 +51,12 @@ pub struct TestbedConfig {
     /// particles). 4, as in the identification rig: with 2 the bare chain's stiffness on
     /// the frames is off by ~15 % (docs/machine.md).
     pub deck_solver_substeps: u32,
+    /// With a `panel_chain`: the deck's contact softness frequency as a multiple of the
+    /// particles' Hertz frequency (`dem::particle_integration_parameters`). At 1, with
+    /// dt 2e-4 s, a few 9 mm spheres squeeze through the 8 mm apertures of the light,
+    /// moving segments (4 of 267 in 4 s); at 3, none did (docs/machine.md). The cost
+    /// is the same.
+    pub deck_contact_frequency_scale: f64,
 }
 
 impl Default for TestbedConfig {
@@ -71,6 +77,7 @@ impl Default for TestbedConfig {
             floating_frame_offset_m: [0.0, 0.75, 0.0],
             panel_chain_copies: 1,
             deck_solver_substeps: 4,
+            deck_contact_frequency_scale: 3.0,
         }
     }
 }
@@ -103,6 +110,10 @@ impl TestbedConfig {
             ));
         }
         let positive = [
+            (
+                "testbed.deck_contact_frequency_scale",
+                self.deck_contact_frequency_scale,
+            ),
             ("testbed.length_unit_m", self.length_unit_m),
             ("testbed.display_rate_hz", self.display_rate_hz),
             ("testbed.numeric_rate_hz", self.numeric_rate_hz),
