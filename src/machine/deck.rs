@@ -84,9 +84,10 @@ struct DeckElement;
 /// Build the deck of `scenario` (its `panel_chain` and `particles`) into `tb` and add
 /// the coupling systems to its schedule. The scenario's lumped panel element (k_ez,
 /// c_dz) is removed: the chain replaces it. The deck lives in its own rapier world
-/// with the particles' integration parameters (`dem::particle_integration_parameters`,
-/// several substeps); the frames' world keeps the testbed's (one substep, see
-/// `machine` module docs for why).
+/// with the particles' integration parameters (`dem::particle_integration_parameters`)
+/// and `testbed.deck_solver_substeps` substeps, its contact frequency scaled by
+/// `testbed.deck_contact_frequency_scale`; the frames' world keeps the testbed's (one
+/// substep, see the `machine` module docs for why).
 pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError> {
     let Some(panel) = &scenario.panel_chain else {
         return Ok(());

@@ -36,7 +36,9 @@
 //! ## Two rapier worlds
 //! The frames stay in the testbed's world with one solver substep; the deck has its
 //! own world with the particles' parameters (length unit = smallest diameter, stiff
-//! contacts, rapier's default 4 substeps). Rapier applies a constant external force in
+//! contacts) and 4 substeps, which the panel chain's joint motors need
+//! (`testbed.deck_solver_substeps`; with 2 the chain's stiffness on the frames is ~8 %
+//! off, docs/machine.md). Rapier applies a constant external force in
 //! every substep and integrates positions after each, so with N substeps an explicit
 //! force generator gives x_{n+1} = x_n + v_n·dt + (N+1)/(2N)·a_n·dt², v_{n+1} = v_n +
 //! a_n·dt: for N = 1 that is symplectic Euler (amplification determinant 1), for N = 4
