@@ -77,3 +77,41 @@ pub fn steady_phase_portrait(run: &crate::lumped::LumpedRun, s: &Scenario) -> (C
     let poincare = phase.iter().step_by(per).copied().collect();
     (phase, poincare)
 }
+
+/// The screening part of a loaded run's summary.
+pub fn print_screening(
+    sc: &crate::dem::ScreeningSummary,
+    on_deck: Option<usize>,
+    lost: Option<usize>,
+    simulated_s: f64,
+) {
+    let total: usize = sc.classes.iter().map(|c| c.total).sum();
+    let where_ = match (on_deck, lost) {
+        (Some(d), Some(l)) => format!("; {d} on the deck, {l} lost over an end or baffle"),
+        _ => String::new(),
+    };
+    println!(
+        "screening (cut size {:.1} mm): {} of {total} particles passed ({:.1} per s on average){where_}",
+        sc.cut_size_m * 1e3,
+        sc.passed_total,
+        sc.passed_total as f64 / simulated_s.max(1e-9),
+    );
+    for c in &sc.classes {
+        println!(
+            "  r = {:>5.1} mm  {:<9} {:>5} of {:>5} passed",
+            c.radius_m * 1e3,
+            if c.undersize { "undersize" } else { "oversize" },
+            c.passed,
+            c.total
+        );
+    }
+    match sc.undersize_recovery {
+        Some(e) => println!(
+            "  screening efficiency (undersize recovery): {:.1} %",
+            100.0 * e
+        ),
+        None => println!(
+            "  screening efficiency: undefined (no class is finer than the cut size; add one to particles.size_classes)"
+        ),
+    }
+}

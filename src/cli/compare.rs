@@ -133,7 +133,7 @@ fn compare_loaded(
     .with_context(|| format!("running the loaded testbed of {}", scenario.origin()))?;
     pb.finish_and_clear();
     if !quiet {
-        crate::cli::run::print_screening(&screening, None, None, scenario.solver.duration_s);
+        crate::cli::common::print_screening(&screening, None, None, scenario.solver.duration_s);
     }
     let lumped = crate::lumped::simulate(scenario)
         .with_context(|| format!("running the lumped model of {}", scenario.origin()))?

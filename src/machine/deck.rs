@@ -351,7 +351,6 @@ fn deck_sense(
     let span = deck.deck.chain.config.mount_stretch * deck.deck.chain.config.length_m;
     let x_lo = deck.deck.chain.origin_m.x - span;
     let x_hi = deck.deck.chain.origin_m.x + 2.0 * span;
-    let floor = deck.deck_bottom_y_m - REMOVE_BELOW_M;
     let half_t = 0.5 * deck.deck.chain.config.thickness_m;
     // The panel's lower face under each particle: the segments sag under the bed, so
     // the rest height would count particles resting low on the panel as passed.
@@ -374,7 +373,7 @@ fn deck_sense(
         let c = [p.x, p.y, p.z];
         let bottom = lower_face_y(&profile, p.x).min(deck.deck_bottom_y_m);
         deck.screening.observe(i, c, bottom);
-        let gone = p.y < floor.min(bottom - REMOVE_BELOW_M) || p.x < x_lo || p.x > x_hi;
+        let gone = p.y < bottom - REMOVE_BELOW_M || p.x < x_lo || p.x > x_hi;
         if gone {
             if !deck.screening.has_passed(i) {
                 deck.lost += 1;
@@ -479,18 +478,6 @@ fn deck_record(
     if let Err(e) = r {
         slot.error.get_or_insert(e.into());
     }
-}
-
-/// The deck's trace of the run so far (`None` without a panel chain).
-pub fn deck_trace(tb: &Testbed) -> Option<&Trace> {
-    tb.world().get_resource::<DeckState>().map(|d| &d.trace)
-}
-
-/// Screening counts of the run so far (`None` without a panel chain).
-pub fn screening_summary(tb: &Testbed) -> Option<ScreeningSummary> {
-    tb.world()
-        .get_resource::<DeckState>()
-        .map(|d| d.screening.summary())
 }
 
 /// Run the loaded machine of `scenario` headless for `duration_s` (its solver duration

@@ -57,6 +57,4 @@ mod deck;
 mod scene;
 
 pub use bench::bench_figures;
-pub use deck::{
-    DECK_CHANNELS, DeckState, MAX_DECK_DT_S, deck_trace, install, screening_summary, simulate,
-};
+pub use deck::{DECK_CHANNELS, DeckState, MAX_DECK_DT_S, install, simulate};
