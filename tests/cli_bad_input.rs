@@ -1,14 +1,13 @@
 //! Contract: bad input gets a one-line error naming the file and the field (with
 //! line:column for syntax), a non-zero exit, and no output file.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("flipflow-bad-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("bad", name)
 }
 
 /// Run `flipflow lumped FILE --out DIR ARGS…`; assert failure, a single stderr line

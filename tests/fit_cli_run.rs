@@ -1,6 +1,8 @@
 //! `flipflow fit` end to end: outputs on good data, a non-zero exit and no output
 //! file on bad data.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -15,10 +17,7 @@ fn sample(name: &str) -> PathBuf {
 }
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("flipflow-fit-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("fit", name)
 }
 
 #[test]

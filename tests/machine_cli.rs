@@ -3,14 +3,13 @@
 //! the panel chain cannot take is refused with one line naming the file and field, and
 //! no recording is left behind.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("flipflow-machine-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("machine", name)
 }
 
 fn world(name: &str) -> PathBuf {

@@ -3,16 +3,15 @@
 //! error naming the file and field, a non-zero exit and no output file; `compare`
 //! exits non-zero beyond its tolerance.
 
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 const FRAMES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/frames.ron");
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("flipflow-runcli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    common::scratch("runcli", name)
 }
 
 fn flipflow(args: &[&str], extra: &[&Path]) -> Output {
