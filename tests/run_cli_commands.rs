@@ -115,6 +115,17 @@ fn bad_input_fails_with_a_clear_error_and_no_file() {
         &["unknown_field.ron", "3:", "x_onlyy"],
     );
     run_fails(
+        "substeps",
+        None,
+        &["--set", "testbed.solver_iterations=4"],
+        &[
+            "frames.ron",
+            "testbed.solver_iterations",
+            "= 4",
+            "set testbed.solver_iterations=1",
+        ],
+    );
+    run_fails(
         "zero_rate",
         None,
         &["--set", "testbed.display_rate_hz=0"],

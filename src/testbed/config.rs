@@ -25,8 +25,12 @@ pub struct TestbedConfig {
     /// Rapier's `IntegrationParameters::length_unit` in m: the scale of contact
     /// tolerances. 1 m suits the frames; set it near the particle size with particles.
     pub length_unit_m: f64,
-    /// Rapier solver iterations (substeps) per step. No contacts or joints connect the
-    /// frames, so one substep is exact for the forces applied; raise it with contacts.
+    /// Rapier solver iterations (substeps) per step of the frames' world: must be 1.
+    /// Rapier applies a constant external force in every substep and integrates
+    /// positions after each, so with N substeps the explicit force generators gain
+    /// energy (amplification determinant 1 + (N−1)/(2N)·(ω dt)² per step; measured at
+    /// N = 4, dt 2e-4: x1 +12 %, x2 +10 %). A loaded machine's panel and particles run
+    /// in a world of their own (`deck_solver_substeps`).
     pub solver_iterations: u32,
     /// Samples per excitation period kept in the in-memory trace (the one analysed
     /// and compared): every ⌊steps per period / this⌋-th step, at least every step.
@@ -140,8 +144,14 @@ impl TestbedConfig {
         if self.deck_solver_substeps == 0 {
             return Err(v("testbed.deck_solver_substeps", 0.0, "must be at least 1"));
         }
-        if self.solver_iterations == 0 {
-            return Err(v("testbed.solver_iterations", 0.0, "must be at least 1"));
+        if self.solver_iterations != 1 {
+            return Err(v(
+                "testbed.solver_iterations",
+                self.solver_iterations as f64,
+                "the frames' explicit force generators are symplectic Euler only with one \
+                 substep (more gain energy: +10 % on x2 at 4); set testbed.solver_iterations=1 \
+                 (a panel deck has its own testbed.deck_solver_substeps)",
+            ));
         }
         for (field, size) in [
             ("testbed.main_frame_size_m", self.main_frame_size_m),
