@@ -1,7 +1,8 @@
 //! Contract of `flipflow run` / `flipflow compare` on a loaded world: the run summary
 //! reports screening per class and the recording holds the deck's topics; a time step
-//! the panel chain cannot take is refused with one line naming the file and field, and
-//! no recording is left behind.
+//! beyond the validated one, or a deck substep too long for the contacts, is refused
+//! with one line naming the file, the field and the fix, and no recording is left
+//! behind.
 
 mod common;
 
@@ -75,14 +76,40 @@ fn a_time_step_the_panel_cannot_take_is_refused() {
     let o = Command::new(env!("CARGO_BIN_EXE_flipflow"))
         .args(["run"])
         .arg(world("loaded_800.ron"))
-        .args(["--set", "testbed.dt_s=5e-4", "--out"])
+        .args(["--set", "testbed.dt_s=6e-4", "--out"])
         .arg(&out)
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success());
     assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
-    for e in ["loaded_800.ron", "testbed.dt_s", "2e-4"] {
+    for e in ["loaded_800.ron", "testbed.dt_s", "4e-4"] {
+        assert!(err.contains(e), "`{e}` missing from: {err}");
+    }
+    assert!(!out.exists(), "no recording written");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_deck_substep_too_long_for_the_contacts_is_refused() {
+    let dir = scratch("substeps");
+    let out = dir.join("loaded.mcap");
+    // dt 4e-4 s in 2 substeps is a 200 µs substep; the deck allows 100 µs.
+    let o = Command::new(env!("CARGO_BIN_EXE_flipflow"))
+        .args(["run"])
+        .arg(world("loaded_800.ron"))
+        .args(["--set", "testbed.deck_solver_substeps=2", "--out"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success());
+    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
+    for e in [
+        "loaded_800.ron",
+        "testbed.deck_solver_substeps",
+        "deck_solver_substeps=4",
+    ] {
         assert!(err.contains(e), "`{e}` missing from: {err}");
     }
     assert!(!out.exists(), "no recording written");

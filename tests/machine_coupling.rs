@@ -4,7 +4,8 @@
 //!   one step the deck's force is applied late);
 //! - a bare pretensioned panel standing for 10 identical panels moves the frames like
 //!   the lumped model with the panel element k_ez = C·P'(λ)·A/L (the chain's
-//!   small-amplitude stiffness from the Ogden planar law), c_dz = 0;
+//!   small-amplitude stiffness from the Ogden planar law), c_dz = 0, whatever the
+//!   deck's substeps, at dt 2e-4 and 4e-4 s;
 //! - the same scenario and seed give identical traces;
 //! - particles finer than the aperture pass, coarser ones never do.
 
@@ -87,32 +88,59 @@ fn frames_and_deck_change_momentum_by_the_external_impulse_only() {
 #[test]
 fn a_bare_panel_moves_the_frames_like_its_lumped_stiffness() {
     let copies = 10.0;
-    let mut s = loaded(0);
-    s.solver.duration_s = 6.0;
-    s.testbed.panel_chain_copies = copies as u32;
-    let panel = s.panel_chain.clone().unwrap();
+    let mut base = loaded(0);
+    base.solver.duration_s = 6.0;
+    base.testbed.panel_chain_copies = copies as u32;
+    let panel = base.panel_chain.clone().unwrap();
     let model = panel.material.hyperelastic.build();
     let k_one = model.tangent_pa(Mode::Planar, panel.mount_stretch) * panel.cross_section_m2()
         / panel.length_m;
-    let (trace, _deck, _screening) = machine::simulate(&s, None, |_, _| {}).unwrap();
-    let mut lumped = s.clone();
+    let mut x2_at_2e4 = Vec::new();
+    // The chain's tensions are solved exactly each step, so neither the deck's substeps
+    // nor (beyond the frames' own first-order error) the step should matter; with
+    // rapier's iterative joint motors 2 substeps were 8 % off on x1.
+    for (dt, substeps) in [(2e-4, 2), (2e-4, 4), (4e-4, 4)] {
+        let mut s = base.clone();
+        s.testbed.dt_s = Some(dt);
+        s.testbed.deck_solver_substeps = Some(substeps);
+        let (trace, _deck, _screening) = machine::simulate(&s, None, |_, _| {}).unwrap();
+        let mut lumped = s.clone();
+        lumped.machine.panel.stiffness_n_per_m = copies * k_one;
+        lumped.machine.panel.damping_n_s_per_m = 0.0;
+        let lumped_trace = flipflow::lumped::simulate(&lumped).unwrap().trace;
+        let c = testbed::compare_traces(&lumped, &lumped_trace, &trace).unwrap();
+        // The frames alone differ from the lumped model by 0.3–0.4 % at dt 2e-4 (the
+        // explicit first-order update, tests/testbed_compare.rs), twice that at 4e-4;
+        // the Ogden law is linear to 1 % over the ±0.7 % strain of the stroke.
+        assert!(
+            c.within(1.0, 1.0),
+            "dt {dt:e}, {substeps} substeps: x1 {:+.3} % {:+.3}°, x2 {:+.3} % {:+.3}°",
+            c.x1.amplitude_diff_pct(),
+            c.x1.phase_diff_deg(),
+            c.x2.amplitude_diff_pct(),
+            c.x2.phase_diff_deg()
+        );
+        if dt == 2e-4 {
+            x2_at_2e4.push((
+                substeps,
+                c.x1.amplitude_diff_pct(),
+                c.x2.amplitude_diff_pct(),
+            ));
+        }
+    }
+    let [(_, x1a, x2a), (_, x1b, x2b)] = x2_at_2e4[..] else {
+        unreachable!()
+    };
+    assert!(
+        (x1a - x1b).abs() < 0.1 && (x2a - x2b).abs() < 0.1,
+        "2 against 4 substeps: x1 {x1a:+.3} / {x1b:+.3} %, x2 {x2a:+.3} / {x2b:+.3} %"
+    );
+    // And the panel matters: without it the lumped x2 is several times larger.
+    let mut lumped = base.clone();
     lumped.machine.panel.stiffness_n_per_m = copies * k_one;
     lumped.machine.panel.damping_n_s_per_m = 0.0;
     let lumped_trace = flipflow::lumped::simulate(&lumped).unwrap().trace;
-    let c = testbed::compare_traces(&lumped, &lumped_trace, &trace).unwrap();
-    // The frames alone at this dt differ from the lumped model by 0.3–0.4 % (the
-    // explicit first-order update, tests/testbed_compare.rs); the Ogden law is linear
-    // to 1 % over the ±0.7 % strain of the stroke.
-    assert!(
-        c.within(1.0, 1.0),
-        "x1 {:+.3} % {:+.3}°, x2 {:+.3} % {:+.3}°",
-        c.x1.amplitude_diff_pct(),
-        c.x1.phase_diff_deg(),
-        c.x2.amplitude_diff_pct(),
-        c.x2.phase_diff_deg()
-    );
-    // And the panel matters: without it the lumped x2 is several times larger.
-    let mut bare = s.clone();
+    let mut bare = base.clone();
     bare.machine.panel.enabled = false;
     let bare_trace = flipflow::lumped::simulate(&bare).unwrap().trace;
     let without = testbed::compare_traces(&lumped, &lumped_trace, &bare_trace).unwrap();

@@ -20,7 +20,8 @@ fn deck_spawns_inside_its_walls_and_moves_them() {
     };
     let origin = Vector::new(1.0, 2.0, -0.5);
     let stroke = 0.01;
-    let deck = PanelDeck::build(&mut world, &panel, &particles, origin, stroke, 5).expect("deck");
+    let mut deck =
+        PanelDeck::build(&mut world, &panel, &particles, origin, stroke, 5).expect("deck");
     assert_eq!(deck.bed.len(), 60);
     // End walls: outer faces a stroke plus clearance inside each clamp.
     let span = panel.mount_stretch * panel.length_m;
@@ -53,7 +54,7 @@ fn deck_spawns_inside_its_walls_and_moves_them() {
     // Moving the walls: the kinematic body reaches the offset after one step.
     let offset = Vector::new(0.004, 0.0, 0.0);
     deck.set_walls_offset(&mut world, offset);
-    chain.set_anchor_offset(&mut world, End::B, offset);
+    deck.chain.set_anchor_offset(&mut world, End::B, offset);
     world.step();
     let at = world.bodies[deck.walls].translation();
     assert!((at - (origin + offset)).length() < 1e-12, "{at:?}");

@@ -3,8 +3,10 @@
 //!
 //! The panel's width grows with the count (150 mm × n / 800, span fixed), so the bed
 //! is as deep as the paper's 800 particles on its 150 × 328 mm panel at every count.
-//! Each world first runs `SETTLE_S` so the particles land, then a timed stretch; the
-//! figures are wall and thread-CPU time per simulated second and CPU per particle-step.
+//! Each world first runs `SETTLE_S` so the particles land, then whole excitation
+//! periods are timed (a step's cost depends on the bed's phase); the figures are wall
+//! and thread-CPU time per simulated second and CPU per particle-step, at the loaded
+//! worlds' dt 4e-4 s (4 deck substeps) and, at 800 particles, also at 2e-4 s (2).
 
 use std::time::Instant;
 
@@ -15,19 +17,25 @@ use crate::testbed::Testbed;
 
 /// Particle counts benchmarked.
 pub const COUNTS: [usize; 4] = [100, 800, 3200, 12_800];
-/// Time step of the benchmark, s (the loaded machine's world).
-pub const DT_S: f64 = 2.0e-4;
+/// Time step of the benchmark, s (the loaded worlds' `testbed.dt_s`).
+pub const DT_S: f64 = 4.0e-4;
+/// The smaller step also timed at 800 particles, s (the DESIGN spike's).
+pub const DT_SMALL_S: f64 = 2.0e-4;
+/// Excitation frequency of the benchmark machine, rad/s (the scenario default).
+const OMEGA_RAD_S: f64 = 70.0;
 /// Simulated time before timing (the particles fall onto the panel), s.
 pub const SETTLE_S: f64 = 0.15;
 
-/// The loaded machine with `count` particles on a panel widened for the count.
-pub fn bench_scenario(count: usize) -> Scenario {
+/// The loaded machine with `count` particles on a panel widened for the count, at
+/// time step `dt_s` (the deck's substeps follow it, `machine::deck_substeps`).
+pub fn bench_scenario(count: usize, dt_s: f64) -> Scenario {
     let mut s = Scenario {
         name: format!("loaded_{count}"),
         seed: 1,
         ..Default::default()
     };
-    s.testbed.dt_s = Some(DT_S);
+    s.testbed.dt_s = Some(dt_s);
+    s.machine.exciter.omega_rad_s = OMEGA_RAD_S;
     let mut panel = crate::panel::PanelChainConfig {
         mount_stretch: 1.04,
         ..Default::default()
@@ -42,6 +50,8 @@ pub fn bench_scenario(count: usize) -> Scenario {
 pub struct MachineTiming {
     /// Particles.
     pub count: usize,
+    /// Time step, s.
+    pub dt_s: f64,
     /// Steps timed.
     pub steps: u64,
     /// Wall time per simulated second.
@@ -54,12 +64,14 @@ pub struct MachineTiming {
     pub deck_stages: crate::dem::bench::StageTimes,
 }
 
-/// Build, settle and time the machine with `count` particles for `steps` steps.
-pub fn time_machine(count: usize, steps: u64) -> anyhow::Result<MachineTiming> {
-    let s = bench_scenario(count);
+/// Build, settle and time the machine with `count` particles at `dt_s` for `periods`
+/// excitation periods.
+pub fn time_machine(count: usize, dt_s: f64, periods: u32) -> anyhow::Result<MachineTiming> {
+    let s = bench_scenario(count, dt_s);
+    let steps = (periods as f64 * std::f64::consts::TAU / OMEGA_RAD_S / dt_s).round() as u64;
     let mut tb = Testbed::new(&s)?;
     super::install(&mut tb, &s)?;
-    for _ in 0..(SETTLE_S / DT_S).round() as u64 {
+    for _ in 0..(SETTLE_S / dt_s).round() as u64 {
         tb.step()?;
     }
     tb.world_mut()
@@ -81,8 +93,9 @@ pub fn time_machine(count: usize, steps: u64) -> anyhow::Result<MachineTiming> {
     let n = steps as f64;
     Ok(MachineTiming {
         count,
+        dt_s,
         steps,
-        wall_per_sim: wall / (n * DT_S),
+        wall_per_sim: wall / (n * dt_s),
         cpu_step_s: cpu / n,
         step_s: wall / n,
         deck_stages: stages.scaled(1.0 / n),
@@ -92,14 +105,15 @@ pub fn time_machine(count: usize, steps: u64) -> anyhow::Result<MachineTiming> {
 /// Figures for `flipflow bench`.
 pub fn bench_figures() -> anyhow::Result<Vec<Figure>> {
     let mut out = Vec::new();
-    for &n in &COUNTS {
-        let steps = match n {
-            0..=1000 => 500,
-            1001..=4000 => 150,
-            _ => 40,
-        };
-        let t = time_machine(n, steps)?;
-        let tag = format!("loaded machine, {n} particles, dt {DT_S:.0e} s");
+    let runs = COUNTS
+        .iter()
+        .map(|&n| (n, DT_S))
+        .chain([(crate::dem::PAPER_PARTICLE_COUNT, DT_SMALL_S)]);
+    for (n, dt) in runs {
+        let periods = if n <= 1000 { 2 } else { 1 };
+        let t = time_machine(n, dt, periods)?;
+        let substeps = super::deck_substeps(dt, None);
+        let tag = format!("loaded machine, {n} particles, dt {dt:.0e} s, {substeps} deck substeps");
         out.push(Figure::new(
             format!("{tag}: simulated s per wall s"),
             1.0 / t.wall_per_sim,

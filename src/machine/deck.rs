@@ -16,10 +16,21 @@ use crate::testbed::resources::{Physics, RecordingSlot, StepClock, TraceSink};
 use crate::testbed::{Testbed, TestbedError, systems};
 use crate::trace::Trace;
 
-/// Largest time step with a panel chain, s: the force-based joint motors of the chain
-/// were measured stable at 1e-4 and 2e-4 s (DESIGN §2), explicit link forces only at
-/// 5e-5; beyond 2e-4 nothing was measured.
-pub const MAX_DECK_DT_S: f64 = 2.0e-4;
+/// Largest time step with a panel chain, s. The deck's world finds contacts once per
+/// step; the loaded machine's comparison, screening (no oversize passing) and the bare
+/// panel's stiffness were measured at 2e-4 and 4e-4 s (docs/machine.md), nothing beyond.
+pub const MAX_DECK_DT_S: f64 = 4.0e-4;
+/// Longest solver substep of the deck's world, s: the particles' contacts sampled at
+/// least twice per period of their Hertz frequency (`dem::params`), and the substep at
+/// which no 9 mm sphere squeezed through an 8 mm aperture (docs/machine.md).
+pub const MAX_DECK_SUBSTEP_S: f64 = 1.0e-4;
+
+/// The deck world's solver substeps for time step `dt_s`: `configured`, or the fewest
+/// that keep the substep within [`MAX_DECK_SUBSTEP_S`].
+pub fn deck_substeps(dt_s: f64, configured: Option<u32>) -> u32 {
+    configured
+        .unwrap_or_else(|| ((dt_s / MAX_DECK_SUBSTEP_S) * (1.0 - 1e-9)).ceil().max(1.0) as u32)
+}
 /// Gap between the floating frame's top face and the panel in the scene, m.
 const DECK_CLEARANCE_M: f64 = 0.05;
 /// Screening samples per second (the passing-rate trace and `/screening`).
@@ -85,7 +96,7 @@ struct DeckElement;
 /// the coupling systems to its schedule. The scenario's lumped panel element (k_ez,
 /// c_dz) is removed: the chain replaces it. The deck lives in its own rapier world
 /// with the particles' integration parameters (`dem::particle_integration_parameters`)
-/// and `testbed.deck_solver_substeps` substeps, its contact frequency scaled by
+/// and [`deck_substeps`] substeps, its contact frequency scaled by
 /// `testbed.deck_contact_frequency_scale`; the frames' world keeps the testbed's (one
 /// substep, see the `machine` module docs for why).
 pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError> {
@@ -104,8 +115,22 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
         return Err(invalid(
             "testbed.dt_s",
             dt,
-            "a panel chain is stable only up to dt = 2e-4 s (force-based joint motors); \
-             set testbed.dt_s=2e-4 or smaller",
+            "a loaded machine was validated up to dt = 4e-4 s (the deck finds contacts \
+             once per step); set testbed.dt_s=4e-4 or smaller",
+        ));
+    }
+    let substeps = deck_substeps(dt, tb.config().deck_solver_substeps);
+    if dt / substeps as f64 > MAX_DECK_SUBSTEP_S * (1.0 + 1e-9) {
+        let need = deck_substeps(dt, None);
+        return Err(invalid(
+            "testbed.deck_solver_substeps",
+            substeps as f64,
+            &format!(
+                "the deck's substep dt/substeps = {:.3e} s is longer than 1e-4 s, too coarse \
+                 for the particles' contacts; set testbed.deck_solver_substeps={need} or more, \
+                 or leave it unset",
+                dt / substeps as f64
+            ),
         ));
     }
     let config = tb.config().clone();
@@ -142,7 +167,7 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
         ..Default::default()
     };
     let ip = &mut deck_world.integration_parameters;
-    ip.num_solver_iterations = config.deck_solver_substeps as usize;
+    ip.num_solver_iterations = substeps as usize;
     ip.contact_softness.natural_frequency *= config.deck_contact_frequency_scale;
     ip.static_contact_softness.natural_frequency *= config.deck_contact_frequency_scale;
     let deck = PanelDeck::build(

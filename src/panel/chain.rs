@@ -2,18 +2,27 @@
 //! kinematic clamp bodies (the anchors) that follow a prescribed motion.
 //!
 //! Each link is a rapier generic joint with shear (y, z) and twist and in-plane rotation
-//! (about x and y) locked. Its two free axes are force-based joint motors, solved
-//! implicitly with the contacts:
+//! (about x and y) locked, the axial direction (x) free and a force-based motor about z:
 //!
 //! - **axial** (x): before every step the tension law ([`LinkLaw`]) is advanced to the
-//!   current extension e_n, giving the tension T_n and stiffness k_n; the motor is set to
-//!   stiffness k_n and target e_n − T_n/k_n, so the implicit solve applies the linearised
-//!   law T ≈ T_n + k_n (e − e_n) at the end of the step.
+//!   current extension e_n, giving the tension T_n and stiffness k_n, and the whole
+//!   chain's end-of-step tensions are solved implicitly ([`AxialSolve`], one tridiagonal
+//!   system). Each link's axial motor then applies exactly that tension: a velocity
+//!   motor driving the link shut far faster than it can move, bounded by |T'|,
+//!   saturates at the bound in every substep, along the link's current axis. Before,
+//!   the motor was a spring (stiffness k_n, target e_n − T_n/k_n) left to rapier's
+//!   Gauss–Seidel solve, which passes a change of tension one link per pass, so the
+//!   chain's stiffness on the frames depended on the solver substeps (2: x1 +8 %, 4:
+//!   +0.3 %; now −0.23 % for 1, 2 and 4, docs/machine.md). Applying the tensions as
+//!   external forces instead was tried and fails: a force held constant over the
+//!   substeps fixes its direction for the step, an explicit geometric stiffness that
+//!   the substeps turn into negative damping (a bare panel's sway grew, and its
+//!   stiffness on the frames came out 25 % low with 4 substeps).
 //! - **bending** (about z): a linear rotational spring M = D w κ with the plate stiffness
 //!   D = E t³ / (12 (1 − ν²)), E = 3μ0, ν = 1/2 (incompressible), and curvature
-//!   κ = Δφ / l over the link's reference length l.
+//!   κ = Δφ / l over the link's reference length l, as a joint motor.
 //!
-//! Both motors carry a small damping, `damping_ratio` of critical for one segment on
+//! Both carry a small damping, `damping_ratio` of critical for one segment on
 //! the link's stiffness: numerical damping of the chain's kHz axial and bending modes
 //! that the Prony terms (τ ≥ 49 s) cannot damp. At 70 rad/s its loss factor is of order
 //! ζ·ω/ω_link ≈ 1e-4, far below what the particles add.
@@ -32,6 +41,7 @@
 
 use rapier3d_f64::prelude::*;
 
+use super::axial::AxialSolve;
 use super::config::PanelChainConfig;
 use super::tension::LinkLaw;
 use crate::dem::{AperturePlate, DemError, MaterialTable, MaterialTag, aperture_plate};
@@ -49,6 +59,13 @@ pub const GROUP_PARTICLE: Group = Group::ALL.difference(GROUP_PANEL.union(GROUP_
 pub const POISSON_RATIO: f64 = 0.5;
 /// Young's modulus over the initial shear modulus of an incompressible material.
 pub const YOUNG_OVER_SHEAR: f64 = 3.0;
+
+/// Target speed of the axial motors, m/s: far above any link's extension rate, so the
+/// motor always runs at its force bound (the solved tension).
+const SATURATING_SPEED_M_S: f64 = 1.0e3;
+/// Damping of the axial motors, N·s/m: stiff enough that the speed error saturates
+/// the force bound within one solver pass.
+const SATURATING_DAMPING_N_S_PER_M: f64 = 1.0e9;
 
 /// Which clamp.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -93,6 +110,9 @@ pub struct PanelChain {
     pub mass_kg: f64,
     /// Mass of one segment, kg.
     pub segment_mass_kg: f64,
+    /// Where `set_anchor_offset` moves each clamp in the coming step (A, B).
+    anchor_next_m: [Option<Vector>; 2],
+    axial: AxialSolve,
 }
 
 fn joint_frame_point(world: &PhysicsWorld, body: RigidBodyHandle, local: Vector) -> Vector {
@@ -214,6 +234,8 @@ impl PanelChain {
             origin_m,
             mass_kg,
             segment_mass_kg: mass_kg / n as f64,
+            anchor_next_m: [None, None],
+            axial: AxialSolve::default(),
         })
     }
 
@@ -241,28 +263,65 @@ impl PanelChain {
         (p2 - p1).dot(axis)
     }
 
-    /// Advance every link's tension law to the current state and set its axial motor;
-    /// call once before each `world.step()`.
+    /// Advance every link's tension law to the current state, solve the chain's
+    /// end-of-step tensions and set each link's axial motor to apply its tension; call
+    /// once before each `world.step()`, after moving the clamps.
     pub fn pre_step(&mut self, world: &mut PhysicsWorld) {
         let dt = world.integration_parameters.dt;
+        let n = self.segments.len();
+        let mut tension = Vec::with_capacity(n + 1);
+        let mut kappa = Vec::with_capacity(n + 1);
         for j in 0..self.links.len() {
             let e = self.extension_m(world, j);
-            let link = &mut self.links[j];
-            let (t, k) = link.law.advance(e, dt);
+            let (t, k) = self.links[j].law.advance(e, dt);
+            let c = 2.0 * self.config.damping_ratio * (k.max(0.0) * self.segment_mass_kg).sqrt();
+            tension.push(t);
+            kappa.push(k.max(0.0) * dt + c);
+        }
+        let mass: Vec<f64> = self
+            .segments
+            .iter()
+            .map(|h| world.bodies[*h].mass())
+            .collect();
+        let velocity: Vec<f64> = self
+            .segments
+            .iter()
+            .map(|h| world.bodies[*h].linvel().x)
+            .collect();
+        let clamp_velocity = |body: RigidBodyHandle, next: Option<Vector>| {
+            next.map_or(0.0, |p| (p.x - world.bodies[body].translation().x) / dt)
+        };
+        let clamps = (
+            clamp_velocity(self.anchor_a, self.anchor_next_m[0].take()),
+            clamp_velocity(self.anchor_b, self.anchor_next_m[1].take()),
+        );
+        let mut applied = Vec::with_capacity(n + 1);
+        self.axial
+            .tensions(dt, &mass, &velocity, &tension, &kappa, clamps, &mut applied);
+        for (link, &t) in self.links.iter_mut().zip(&applied) {
             link.tension_n = t;
-            let k = k.max(f64::MIN_POSITIVE);
-            let c = 2.0 * self.config.damping_ratio * (k * self.segment_mass_kg).sqrt();
+            // A velocity motor driving the link shut (or open, for a compressed slack
+            // link) far faster than it can move saturates at its force bound every
+            // substep: the solver applies exactly |T'| along the link's current axis.
             if let Some(joint) = world.impulse_joints.get_mut(link.joint, false) {
+                let closing = -t.signum() * SATURATING_SPEED_M_S;
                 joint
                     .data
-                    .set_motor_position(JointAxis::LinX, e - t / k, k, c);
+                    .set_motor(
+                        JointAxis::LinX,
+                        0.0,
+                        closing,
+                        0.0,
+                        SATURATING_DAMPING_N_S_PER_M,
+                    )
+                    .set_motor_max_force(JointAxis::LinX, t.abs());
             }
         }
     }
 
     /// Move clamp `end` to x offset `x_m` (from its rest position) at the end of the
     /// next step.
-    pub fn set_anchor_offset(&self, world: &mut PhysicsWorld, end: End, offset_m: Vector) {
+    pub fn set_anchor_offset(&mut self, world: &mut PhysicsWorld, end: End, offset_m: Vector) {
         let (body, rest) = match end {
             End::A => (self.anchor_a, self.origin_m),
             End::B => (
@@ -271,6 +330,7 @@ impl PanelChain {
             ),
         };
         world.bodies[body].set_next_kinematic_translation(rest + offset_m);
+        self.anchor_next_m[end as usize] = Some(rest + offset_m);
     }
 
     /// Force the panel exerts on clamp `end` over the last step, N (world frame).
@@ -298,7 +358,7 @@ impl PanelChain {
         }
     }
 
-    /// Tension of each link at the last `pre_step`, N.
+    /// Tension of each link applied in the last step (solved by `pre_step`), N.
     pub fn tensions_n(&self) -> Vec<f64> {
         self.links.iter().map(|l| l.tension_n).collect()
     }

@@ -17,6 +17,7 @@
 //! - The paper, §3.2–3.4, Eqs. 4, 7, 10–17, Tables 1–2, Figs. 7–9.
 //! - DESIGN.md §2 "Testbed" and §3 (rapier traps).
 
+pub mod axial;
 pub mod chain;
 pub mod config;
 pub mod deck;

@@ -52,9 +52,11 @@ pub struct TestbedConfig {
     /// panel element k_ez, c_dz).
     pub panel_chain_copies: u32,
     /// With a `panel_chain`: rapier solver substeps of the deck's world (the panel and
-    /// particles). 4, as in the identification rig: with 2 the bare chain's stiffness on
-    /// the frames is off by ~15 % (docs/machine.md).
-    pub deck_solver_substeps: u32,
+    /// particles). Unset: ⌈dt / 100 µs⌉ (2 at dt 2e-4 s, 4 at 4e-4 s), the longest
+    /// substep the particles' contacts were validated at; a larger substep is refused
+    /// (`machine::MAX_DECK_SUBSTEP_S`). The chain's stiffness does not depend on it
+    /// (its tensions are solved exactly, docs/machine.md).
+    pub deck_solver_substeps: Option<u32>,
     /// With a `panel_chain`: the deck's contact softness frequency as a multiple of the
     /// particles' Hertz frequency (`dem::particle_integration_parameters`). At 1, with
     /// dt 2e-4 s, a few 9 mm spheres squeeze through the 8 mm apertures of the light,
@@ -80,7 +82,7 @@ impl Default for TestbedConfig {
             floating_frame_size_m: [3.0, 0.3, 2.0],
             floating_frame_offset_m: [0.0, 0.75, 0.0],
             panel_chain_copies: 1,
-            deck_solver_substeps: 4,
+            deck_solver_substeps: None,
             deck_contact_frequency_scale: 3.0,
         }
     }
@@ -141,7 +143,7 @@ impl TestbedConfig {
                 "must be at least 1 (the simulated panel itself)",
             ));
         }
-        if self.deck_solver_substeps == 0 {
+        if self.deck_solver_substeps == Some(0) {
             return Err(v("testbed.deck_solver_substeps", 0.0, "must be at least 1"));
         }
         if self.solver_iterations != 1 {
