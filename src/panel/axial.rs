@@ -31,6 +31,23 @@
 //! - Hairer, E., Wanner, G., *Solving Ordinary Differential Equations II*, 1996, §IV.3
 //!   (linearly implicit Euler on stiff systems).
 
+/// The chain's state at the start of a step, as the axial solve needs it.
+#[derive(Debug, Clone, Copy)]
+pub struct AxialStep<'a> {
+    /// Time step, s.
+    pub dt_s: f64,
+    /// Mass of each of the N segments, kg.
+    pub mass_kg: &'a [f64],
+    /// x velocity of each segment, m/s.
+    pub velocity_m_s: &'a [f64],
+    /// Tension of each of the N + 1 links at the step's start, N.
+    pub tension_n: &'a [f64],
+    /// Implicit stiffness κ = k·dt + c of each link, N·s/m.
+    pub kappa_n_s_per_m: &'a [f64],
+    /// x velocities of clamp A and clamp B over the step, m/s.
+    pub clamp_velocity_m_s: (f64, f64),
+}
+
 /// Workspace of the tridiagonal solve (reused every step).
 #[derive(Debug, Clone, Default)]
 pub struct AxialSolve {
@@ -38,23 +55,20 @@ pub struct AxialSolve {
     upper: Vec<f64>,
     rhs: Vec<f64>,
     velocity: Vec<f64>,
+    tension: Vec<f64>,
 }
 
 impl AxialSolve {
-    /// The end-of-step tensions T_j' of the N + 1 links (N), given per segment its mass
-    /// `mass_kg` and x velocity `velocity_m_s` (length N), per link its tension at the
-    /// step's start `tension_n` and implicit stiffness `kappa_n_s_per_m` = k dt + c
-    /// (length N + 1), and the clamps' x velocities over the step.
-    pub fn tensions(
-        &mut self,
-        dt_s: f64,
-        mass_kg: &[f64],
-        velocity_m_s: &[f64],
-        tension_n: &[f64],
-        kappa_n_s_per_m: &[f64],
-        clamp_velocity_m_s: (f64, f64),
-        out: &mut Vec<f64>,
-    ) {
+    /// The end-of-step tensions T_j' of the N + 1 links, N.
+    pub fn tensions(&mut self, step: &AxialStep) -> &[f64] {
+        let AxialStep {
+            dt_s,
+            mass_kg,
+            velocity_m_s,
+            tension_n,
+            kappa_n_s_per_m,
+            clamp_velocity_m_s,
+        } = *step;
         let n = mass_kg.len();
         assert_eq!(velocity_m_s.len(), n);
         assert_eq!(tension_n.len(), n + 1);
@@ -92,12 +106,14 @@ impl AxialSolve {
             let next = if i + 1 < n { u[i + 1] } else { 0.0 };
             u[i] = (self.rhs[i] - self.upper[i] * next) / self.diag[i];
         }
-        out.clear();
+        self.tension.clear();
         for j in 0..=n {
             let left = if j == 0 { ua } else { u[j - 1] };
             let right = if j == n { ub } else { u[j] };
-            out.push(tension_n[j] + kappa_n_s_per_m[j] * (right - left));
+            self.tension
+                .push(tension_n[j] + kappa_n_s_per_m[j] * (right - left));
         }
+        &self.tension
     }
 }
 
@@ -116,8 +132,15 @@ mod tests {
         let t: Vec<f64> = (0..=n).map(|j| 400.0 + 10.0 * j as f64).collect();
         let kappa: Vec<f64> = (0..=n).map(|j| 5e5 * dt + 3.0 + j as f64).collect();
         let (ua, ub) = (0.2, -0.3);
-        let mut out = Vec::new();
-        AxialSolve::default().tensions(dt, &m, &u, &t, &kappa, (ua, ub), &mut out);
+        let mut solve = AxialSolve::default();
+        let out = solve.tensions(&AxialStep {
+            dt_s: dt,
+            mass_kg: &m,
+            velocity_m_s: &u,
+            tension_n: &t,
+            kappa_n_s_per_m: &kappa,
+            clamp_velocity_m_s: (ua, ub),
+        });
         let new_u: Vec<f64> = (0..n)
             .map(|i| u[i] + dt / m[i] * (out[i + 1] - out[i]))
             .collect();
@@ -134,16 +157,15 @@ mod tests {
     #[test]
     fn uniform_tension_at_rest_is_kept() {
         let n = 16;
-        let mut out = Vec::new();
-        AxialSolve::default().tensions(
-            1e-4,
-            &vec![0.015; n],
-            &vec![0.0; n],
-            &vec![450.0; n + 1],
-            &vec![60.0; n + 1],
-            (0.0, 0.0),
-            &mut out,
-        );
+        let mut solve = AxialSolve::default();
+        let out = solve.tensions(&AxialStep {
+            dt_s: 1e-4,
+            mass_kg: &vec![0.015; n],
+            velocity_m_s: &vec![0.0; n],
+            tension_n: &vec![450.0; n + 1],
+            kappa_n_s_per_m: &vec![60.0; n + 1],
+            clamp_velocity_m_s: (0.0, 0.0),
+        });
         assert!(out.iter().all(|t| (t - 450.0).abs() < 1e-9));
     }
 }

@@ -6,7 +6,7 @@
 //!
 //! - **axial** (x): before every step the tension law ([`LinkLaw`]) is advanced to the
 //!   current extension e_n, giving the tension T_n and stiffness k_n, and the whole
-//!   chain's end-of-step tensions are solved implicitly ([`AxialSolve`], one tridiagonal
+//!   chain's end-of-step tensions are solved implicitly ([`AxialSolve`](super::axial::AxialSolve), one tridiagonal
 //!   system). Each link's axial motor then applies exactly that tension: a velocity
 //!   motor driving the link shut far faster than it can move, bounded by |T'|,
 //!   saturates at the bound in every substep, along the link's current axis. Before,
@@ -41,7 +41,7 @@
 
 use rapier3d_f64::prelude::*;
 
-use super::axial::AxialSolve;
+use super::axial::{AxialSolve, AxialStep};
 use super::config::PanelChainConfig;
 use super::tension::LinkLaw;
 use crate::dem::{AperturePlate, DemError, MaterialTable, MaterialTag, aperture_plate};
@@ -295,10 +295,15 @@ impl PanelChain {
             clamp_velocity(self.anchor_a, self.anchor_next_m[0].take()),
             clamp_velocity(self.anchor_b, self.anchor_next_m[1].take()),
         );
-        let mut applied = Vec::with_capacity(n + 1);
-        self.axial
-            .tensions(dt, &mass, &velocity, &tension, &kappa, clamps, &mut applied);
-        for (link, &t) in self.links.iter_mut().zip(&applied) {
+        let applied = self.axial.tensions(&AxialStep {
+            dt_s: dt,
+            mass_kg: &mass,
+            velocity_m_s: &velocity,
+            tension_n: &tension,
+            kappa_n_s_per_m: &kappa,
+            clamp_velocity_m_s: clamps,
+        });
+        for (link, &t) in self.links.iter_mut().zip(applied) {
             link.tension_n = t;
             // A velocity motor driving the link shut (or open, for a compressed slack
             // link) far faster than it can move saturates at its force bound every
