@@ -54,8 +54,10 @@ pub struct MachineTiming {
     pub dt_s: f64,
     /// Steps timed.
     pub steps: u64,
-    /// Wall time per simulated second.
+    /// Wall time per simulated second: the median over the timed periods.
     pub wall_per_sim: f64,
+    /// The fastest and slowest period's simulated s per wall s.
+    pub sim_per_wall_range: (f64, f64),
     /// Thread CPU time per step, s.
     pub cpu_step_s: f64,
     /// Wall time per step, s.
@@ -65,10 +67,12 @@ pub struct MachineTiming {
 }
 
 /// Build, settle and time the machine with `count` particles at `dt_s` for `periods`
-/// excitation periods.
+/// excitation periods, each timed on its own (the VM's speed drifts by up to ±20 %
+/// between runs; the median period is the figure).
 pub fn time_machine(count: usize, dt_s: f64, periods: u32) -> anyhow::Result<MachineTiming> {
     let s = bench_scenario(count, dt_s);
-    let steps = (periods as f64 * std::f64::consts::TAU / OMEGA_RAD_S / dt_s).round() as u64;
+    let per_period = (std::f64::consts::TAU / OMEGA_RAD_S / dt_s).round() as u64;
+    let steps = per_period * periods.max(1) as u64;
     let mut tb = Testbed::new(&s)?;
     super::install(&mut tb, &s)?;
     for _ in 0..(SETTLE_S / dt_s).round() as u64 {
@@ -81,25 +85,76 @@ pub fn time_machine(count: usize, dt_s: f64, periods: u32) -> anyhow::Result<Mac
         .counters
         .enable();
     let mut stages = crate::dem::bench::StageTimes::default();
-    let wall = Instant::now();
+    let mut period_wall = Vec::new();
     let cpu = thread_cpu_s();
-    for _ in 0..steps {
-        tb.step()?;
-        let d = tb.world().resource::<super::DeckState>();
-        stages.add(&d.world.physics_pipeline.counters);
+    for _ in 0..periods.max(1) {
+        let start = Instant::now();
+        for _ in 0..per_period {
+            tb.step()?;
+            let d = tb.world().resource::<super::DeckState>();
+            stages.add(&d.world.physics_pipeline.counters);
+        }
+        period_wall.push(start.elapsed().as_secs_f64());
     }
     let cpu = thread_cpu_s() - cpu;
-    let wall = wall.elapsed().as_secs_f64();
+    let wall: f64 = period_wall.iter().sum();
+    period_wall.sort_by(f64::total_cmp);
+    let median = period_wall[period_wall.len() / 2];
+    let sim = per_period as f64 * dt_s;
     let n = steps as f64;
     Ok(MachineTiming {
         count,
         dt_s,
         steps,
-        wall_per_sim: wall / (n * dt_s),
+        wall_per_sim: median / sim,
+        sim_per_wall_range: (
+            sim / period_wall[0],
+            sim / period_wall[period_wall.len() - 1],
+        ),
         cpu_step_s: cpu / n,
         step_s: wall / n,
         deck_stages: stages.scaled(1.0 / n),
     })
+}
+
+/// Simulated s per wall s of the loaded machine with `count` particles at `dt_s` over
+/// that of the bare DEM tray of as many particles (`dem::bench`, its own dt and
+/// substeps), stepping the two in alternating excitation periods, `rounds` of each, so
+/// that both see the same machine: the VM's speed drifts by up to ±20 % between
+/// minutes, the ratio much less.
+pub fn machine_over_tray(count: usize, dt_s: f64, rounds: u32) -> anyhow::Result<f64> {
+    let s = bench_scenario(count, dt_s);
+    let mut tb = Testbed::new(&s)?;
+    super::install(&mut tb, &s)?;
+    for _ in 0..(SETTLE_S / dt_s).round() as u64 {
+        tb.step()?;
+    }
+    let mut tray = crate::dem::bench::warm_tray(count, crate::dem::PairwiseMode::Auto, 1);
+    let period = std::f64::consts::TAU / OMEGA_RAD_S;
+    let machine_steps = (period / dt_s).round() as u64;
+    let tray_dt = tray.config().dt_s;
+    let tray_steps = (period / tray_dt).round() as u64;
+    let (mut machine_wall, mut tray_wall) = (0.0, 0.0);
+    for round in 0..rounds.max(1) {
+        // Alternate which goes first (the first of a pair measured ~5 % slower).
+        for machine_first in [round % 2 == 0, round % 2 == 1] {
+            let start = Instant::now();
+            if machine_first {
+                for _ in 0..machine_steps {
+                    tb.step()?;
+                }
+                machine_wall += start.elapsed().as_secs_f64();
+            } else {
+                for _ in 0..tray_steps {
+                    tray.step();
+                }
+                tray_wall += start.elapsed().as_secs_f64();
+            }
+        }
+    }
+    let machine_speed = machine_steps as f64 * dt_s / machine_wall;
+    let tray_speed = tray_steps as f64 * tray_dt / tray_wall;
+    Ok(machine_speed / tray_speed)
 }
 
 /// Figures for `flipflow bench`.
@@ -110,7 +165,11 @@ pub fn bench_figures() -> anyhow::Result<Vec<Figure>> {
         .map(|&n| (n, DT_S))
         .chain([(crate::dem::PAPER_PARTICLE_COUNT, DT_SMALL_S)]);
     for (n, dt) in runs {
-        let periods = if n <= 1000 { 2 } else { 1 };
+        let periods = match n {
+            0..=1000 => 5,
+            1001..=4000 => 2,
+            _ => 1,
+        };
         let t = time_machine(n, dt, periods)?;
         let substeps = super::deck_substeps(dt, None);
         let tag = format!("loaded machine, {n} particles, dt {dt:.0e} s, {substeps} deck substeps");
@@ -118,7 +177,12 @@ pub fn bench_figures() -> anyhow::Result<Vec<Figure>> {
             format!("{tag}: simulated s per wall s"),
             1.0 / t.wall_per_sim,
             "s/s",
-            if n == 800 { "≥ 0.15" } else { "" },
+            format!(
+                "{}median of {periods} periods, range {:.3}–{:.3}",
+                if n == 800 { "≥ 0.15; " } else { "" },
+                t.sim_per_wall_range.1,
+                t.sim_per_wall_range.0
+            ),
         ));
         out.push(Figure::new(
             format!("{tag}: wall s per simulated s"),
@@ -145,6 +209,19 @@ pub fn bench_figures() -> anyhow::Result<Vec<Figure>> {
                 pct(st.other_s()),
                 pct((t.step_s - st.step_s).max(0.0))
             ),
+        ));
+    }
+    let n = crate::dem::PAPER_PARTICLE_COUNT;
+    for dt in [DT_S, DT_SMALL_S] {
+        let ratio = machine_over_tray(n, dt, 3)?;
+        out.push(Figure::new(
+            format!(
+                "loaded machine over bare DEM tray, {n} particles, machine dt {dt:.0e} s, tray dt {:.0e} s: speed ratio",
+                crate::dem::DEFAULT_DT_S
+            ),
+            ratio,
+            "×",
+            "1 closes the gap (issue 6: bare particles ran ~2× faster); alternating periods, same machine state",
         ));
     }
     Ok(out)
