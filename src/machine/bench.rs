@@ -117,12 +117,12 @@ pub fn time_machine(count: usize, dt_s: f64, periods: u32) -> anyhow::Result<Mac
     })
 }
 
-/// Simulated s per wall s of the loaded machine with `count` particles at `dt_s` over
-/// that of the bare DEM tray of as many particles (`dem::bench`, its own dt and
-/// substeps), stepping the two in alternating excitation periods, `rounds` of each, so
-/// that both see the same machine: the VM's speed drifts by up to ±20 % between
-/// minutes, the ratio much less.
-pub fn machine_over_tray(count: usize, dt_s: f64, rounds: u32) -> anyhow::Result<f64> {
+/// Simulated s per wall s of the loaded machine with `count` particles at `dt_s` and of
+/// the bare DEM tray of as many particles (`dem::bench`, its own dt and substeps),
+/// stepping the two in alternating excitation periods, `rounds` of each, so that both
+/// see the same machine: the VM's speed drifts by up to ±20 % between minutes, their
+/// ratio much less.
+pub fn machine_and_tray(count: usize, dt_s: f64, rounds: u32) -> anyhow::Result<(f64, f64)> {
     let s = bench_scenario(count, dt_s);
     let mut tb = Testbed::new(&s)?;
     super::install(&mut tb, &s)?;
@@ -154,7 +154,7 @@ pub fn machine_over_tray(count: usize, dt_s: f64, rounds: u32) -> anyhow::Result
     }
     let machine_speed = machine_steps as f64 * dt_s / machine_wall;
     let tray_speed = tray_steps as f64 * tray_dt / tray_wall;
-    Ok(machine_speed / tray_speed)
+    Ok((machine_speed, tray_speed))
 }
 
 /// Figures for `flipflow bench`.
@@ -213,15 +213,17 @@ pub fn bench_figures() -> anyhow::Result<Vec<Figure>> {
     }
     let n = crate::dem::PAPER_PARTICLE_COUNT;
     for dt in [DT_S, DT_SMALL_S] {
-        let ratio = machine_over_tray(n, dt, 3)?;
+        let (machine, tray) = machine_and_tray(n, dt, 3)?;
         out.push(Figure::new(
             format!(
                 "loaded machine over bare DEM tray, {n} particles, machine dt {dt:.0e} s, tray dt {:.0e} s: speed ratio",
                 crate::dem::DEFAULT_DT_S
             ),
-            ratio,
+            machine / tray,
             "×",
-            "1 closes the gap (issue 6: bare particles ran ~2× faster); alternating periods, same machine state",
+            format!(
+                "1 closes the gap (issue 6: bare particles ran ~2× faster); alternating periods: machine {machine:.3}, tray {tray:.3} simulated s per wall s"
+            ),
         ));
     }
     Ok(out)

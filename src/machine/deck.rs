@@ -31,6 +31,7 @@ pub fn deck_substeps(dt_s: f64, configured: Option<u32>) -> u32 {
     configured
         .unwrap_or_else(|| ((dt_s / MAX_DECK_SUBSTEP_S) * (1.0 - 1e-9)).ceil().max(1.0) as u32)
 }
+
 /// Gap between the floating frame's top face and the panel in the scene, m.
 const DECK_CLEARANCE_M: f64 = 0.05;
 /// Screening samples per second (the passing-rate trace and `/screening`).
@@ -530,4 +531,35 @@ pub fn simulate(
         .expect("installed above");
     let summary = deck.screening.summary();
     Ok((tb.take_trace(), deck.trace, summary))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Unset, the substeps are the fewest whose substep is at most 100 µs (a step that
+    /// is a whole multiple of it, up to rounding, needs no extra one); set, they are
+    /// taken as given.
+    #[test]
+    fn deck_substeps_keep_the_substep_within_the_bound() {
+        for (dt, want) in [
+            (5e-5, 1),
+            (1e-4, 1),
+            (2e-4, 2),
+            (2.5e-4, 3),
+            (3e-4, 3),
+            (4e-4, 4),
+        ] {
+            let n = deck_substeps(dt, None);
+            assert_eq!(n, want, "dt {dt:e}");
+            assert!(dt / n as f64 <= MAX_DECK_SUBSTEP_S * (1.0 + 1e-9));
+            if n > 1 {
+                assert!(
+                    dt / (n - 1) as f64 > MAX_DECK_SUBSTEP_S,
+                    "dt {dt:e}: fewer would do"
+                );
+            }
+        }
+        assert_eq!(deck_substeps(4e-4, Some(7)), 7);
+    }
 }
