@@ -69,21 +69,22 @@ fn run_reports_screening_and_records_the_deck() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
-#[test]
-fn a_time_step_the_panel_cannot_take_is_refused() {
-    let dir = scratch("dt");
+/// `flipflow run worlds/loaded_800.ron --set SETTING` fails with one line holding every
+/// string of `expected`, and writes no recording.
+fn assert_refused(case: &str, setting: &str, expected: &[&str]) {
+    let dir = scratch(case);
     let out = dir.join("loaded.mcap");
     let o = Command::new(env!("CARGO_BIN_EXE_flipflow"))
         .args(["run"])
         .arg(world("loaded_800.ron"))
-        .args(["--set", "testbed.dt_s=6e-4", "--out"])
+        .args(["--set", setting, "--out"])
         .arg(&out)
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(!o.status.success());
     assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
-    for e in ["loaded_800.ron", "testbed.dt_s", "4e-4"] {
+    for e in expected {
         assert!(err.contains(e), "`{e}` missing from: {err}");
     }
     assert!(!out.exists(), "no recording written");
@@ -91,27 +92,24 @@ fn a_time_step_the_panel_cannot_take_is_refused() {
 }
 
 #[test]
+fn a_time_step_the_panel_cannot_take_is_refused() {
+    assert_refused(
+        "dt",
+        "testbed.dt_s=6e-4",
+        &["loaded_800.ron", "testbed.dt_s", "4e-4"],
+    );
+}
+
+#[test]
 fn a_deck_substep_too_long_for_the_contacts_is_refused() {
-    let dir = scratch("substeps");
-    let out = dir.join("loaded.mcap");
     // dt 4e-4 s in 2 substeps is a 200 µs substep; the deck allows 100 µs.
-    let o = Command::new(env!("CARGO_BIN_EXE_flipflow"))
-        .args(["run"])
-        .arg(world("loaded_800.ron"))
-        .args(["--set", "testbed.deck_solver_substeps=2", "--out"])
-        .arg(&out)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success());
-    assert_eq!(err.trim_end().lines().count(), 1, "one line: {err}");
-    for e in [
-        "loaded_800.ron",
-        "testbed.deck_solver_substeps",
-        "deck_solver_substeps=4",
-    ] {
-        assert!(err.contains(e), "`{e}` missing from: {err}");
-    }
-    assert!(!out.exists(), "no recording written");
-    let _ = std::fs::remove_dir_all(&dir);
+    assert_refused(
+        "substeps",
+        "testbed.deck_solver_substeps=2",
+        &[
+            "loaded_800.ron",
+            "testbed.deck_solver_substeps",
+            "deck_solver_substeps=4",
+        ],
+    );
 }
