@@ -58,10 +58,11 @@ pub struct TestbedConfig {
     /// (its tensions are solved exactly, docs/machine.md).
     pub deck_solver_substeps: Option<u32>,
     /// With a `panel_chain`: the deck's contact softness frequency as a multiple of the
-    /// particles' Hertz frequency (`dem::particle_integration_parameters`). At 1, with
-    /// dt 2e-4 s, a few 9 mm spheres squeeze through the 8 mm apertures of the light,
-    /// moving segments (4 of 267 in 4 s); at 3, none did (docs/machine.md). The cost
-    /// is the same.
+    /// particles' Hertz frequency (`dem::particle_integration_parameters`); 1 by default.
+    /// With the earlier joint-motor chain (dt 2e-4 s, 4 substeps) a few 9 mm spheres
+    /// squeezed through the 8 mm apertures at 1 (4 of 267 in 4 s) and 3 was the
+    /// default; with the chain's tensions solved exactly none did in five 4 s runs
+    /// (docs/machine.md). The cost is the same.
     pub deck_contact_frequency_scale: f64,
 }
 
@@ -83,7 +84,7 @@ impl Default for TestbedConfig {
             floating_frame_offset_m: [0.0, 0.75, 0.0],
             panel_chain_copies: 1,
             deck_solver_substeps: None,
-            deck_contact_frequency_scale: 3.0,
+            deck_contact_frequency_scale: 1.0,
         }
     }
 }
