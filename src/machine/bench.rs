@@ -152,8 +152,9 @@ pub fn machine_and_tray(count: usize, dt_s: f64, rounds: u32) -> anyhow::Result<
             }
         }
     }
-    let machine_speed = machine_steps as f64 * dt_s / machine_wall;
-    let tray_speed = tray_steps as f64 * tray_dt / tray_wall;
+    let rounds = rounds.max(1) as f64;
+    let machine_speed = rounds * machine_steps as f64 * dt_s / machine_wall;
+    let tray_speed = rounds * tray_steps as f64 * tray_dt / tray_wall;
     Ok((machine_speed, tray_speed))
 }
 
