@@ -102,14 +102,15 @@ fn a_time_step_the_panel_cannot_take_is_refused() {
 
 #[test]
 fn a_deck_substep_too_long_for_the_contacts_is_refused() {
-    // dt 4e-4 s in 2 substeps is a 200 µs substep; the deck allows 100 µs.
+    // dt 4e-4 s in 2 substeps is a 200 µs substep, 0.69 of the 4.5 mm spheres' contact
+    // period; the deck allows half a period, which takes 3.
     assert_refused(
         "substeps",
         "testbed.deck_solver_substeps=2",
         &[
             "loaded_800.ron",
             "testbed.deck_solver_substeps",
-            "deck_solver_substeps=4",
+            "deck_solver_substeps=3",
         ],
     );
 }

@@ -55,9 +55,10 @@ pub use config::{
 pub use error::DemError;
 pub use material::{MaterialTable, MaterialTag, PairwiseMaterials, PairwiseMode, TAG_COUNT};
 pub use params::{
-    DEFAULT_MAX_SPEED_M_S, DEFAULT_SOLVER_SUBSTEPS, PAPER_POISSON_RATIO, PAPER_YOUNG_MODULUS_PA,
-    REFERENCE_IMPACT_SPEED_M_S, hertz_contact_frequency_hz, particle_body,
-    particle_integration_parameters, particle_world,
+    DEFAULT_MAX_SPEED_M_S, DEFAULT_SOLVER_SUBSTEPS, MAX_SUBSTEP_CONTACT_PERIODS,
+    PAPER_POISSON_RATIO, PAPER_YOUNG_MODULUS_PA, REFERENCE_IMPACT_SPEED_M_S,
+    hertz_contact_frequency_hz, particle_body, particle_integration_parameters, particle_world,
+    substeps_resolving,
 };
 pub use screening::{ClassTally, ScreeningCounter, ScreeningSummary};
 pub use spawn::{MAX_TRIES, SpawnedParticle, class_counts, spawn_particles, sphere_volume};

@@ -44,6 +44,21 @@ pub const DEFAULT_MAX_SPEED_M_S: f64 = 15.0;
 /// the chain should check it at 2 or set `num_solver_iterations` back to 4.
 pub const DEFAULT_SOLVER_SUBSTEPS: usize = 2;
 
+/// Longest solver substep as a fraction of the contact softness period 1/f: the
+/// substep must sample the contact oscillation at least twice per period. At 0.35
+/// (100 µs at the paper's 3.5 kHz) every physics check of the crate passes; at 0.69
+/// (200 µs) a screened particle comes back up through an aperture.
+pub const MAX_SUBSTEP_CONTACT_PERIODS: f64 = 0.5;
+
+/// The fewest solver substeps of a step `dt_s` whose substep stays within
+/// [`MAX_SUBSTEP_CONTACT_PERIODS`] of the contact period at `contact_frequency_hz`.
+pub fn substeps_resolving(dt_s: f64, contact_frequency_hz: f64) -> usize {
+    // The tolerance keeps an exact multiple (up to rounding) from taking one more.
+    ((dt_s * contact_frequency_hz / MAX_SUBSTEP_CONTACT_PERIODS) * (1.0 - 1e-9))
+        .ceil()
+        .max(1.0) as usize
+}
+
 /// Particles' Young's modulus, Pa (§3.2: 1200 MPa).
 pub const PAPER_YOUNG_MODULUS_PA: f64 = 1200e6;
 /// Particles' Poisson's ratio (§3.2: 0.25).
@@ -141,7 +156,8 @@ mod tests {
         assert_eq!(ip.num_solver_iterations, DEFAULT_SOLVER_SUBSTEPS);
         let h = ip.dt / ip.num_solver_iterations as f64;
         let f = ip.contact_softness.natural_frequency;
-        assert!(h * f < 0.5, "h = {h} s, f = {f} Hz");
+        assert!(h * f < MAX_SUBSTEP_CONTACT_PERIODS, "h = {h} s, f = {f} Hz");
+        assert!(substeps_resolving(ip.dt, f) <= DEFAULT_SOLVER_SUBSTEPS);
         assert_eq!(f, ip.static_contact_softness.natural_frequency);
         assert_eq!(ip.length_unit, 2.0 * r);
     }

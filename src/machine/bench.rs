@@ -27,7 +27,8 @@ const OMEGA_RAD_S: f64 = 70.0;
 pub const SETTLE_S: f64 = 0.15;
 
 /// The loaded machine with `count` particles on a panel widened for the count, at
-/// time step `dt_s` (the deck's substeps follow it, `machine::deck_substeps`).
+/// time step `dt_s` (the deck's substeps follow it and the contacts,
+/// `machine::deck_substeps`).
 pub fn bench_scenario(count: usize, dt_s: f64) -> Scenario {
     let mut s = Scenario {
         name: format!("loaded_{count}"),
@@ -52,6 +53,8 @@ pub struct MachineTiming {
     pub count: usize,
     /// Time step, s.
     pub dt_s: f64,
+    /// Solver substeps of the deck's world.
+    pub substeps: usize,
     /// Steps timed.
     pub steps: u64,
     /// Wall time per simulated second: the median over the timed periods.
@@ -97,6 +100,12 @@ pub fn time_machine(count: usize, dt_s: f64, periods: u32) -> anyhow::Result<Mac
         period_wall.push(start.elapsed().as_secs_f64());
     }
     let cpu = thread_cpu_s() - cpu;
+    let substeps = tb
+        .world()
+        .resource::<super::DeckState>()
+        .world
+        .integration_parameters
+        .num_solver_iterations;
     let wall: f64 = period_wall.iter().sum();
     period_wall.sort_by(f64::total_cmp);
     let median = period_wall[period_wall.len() / 2];
@@ -105,6 +114,7 @@ pub fn time_machine(count: usize, dt_s: f64, periods: u32) -> anyhow::Result<Mac
     Ok(MachineTiming {
         count,
         dt_s,
+        substeps,
         steps,
         wall_per_sim: median / sim,
         sim_per_wall_range: (
@@ -172,8 +182,10 @@ pub fn bench_figures() -> anyhow::Result<Vec<Figure>> {
             _ => 1,
         };
         let t = time_machine(n, dt, periods)?;
-        let substeps = super::deck_substeps(dt, None);
-        let tag = format!("loaded machine, {n} particles, dt {dt:.0e} s, {substeps} deck substeps");
+        let tag = format!(
+            "loaded machine, {n} particles, dt {dt:.0e} s, {} deck substeps",
+            t.substeps
+        );
         out.push(Figure::new(
             format!("{tag}: simulated s per wall s"),
             1.0 / t.wall_per_sim,

@@ -20,16 +20,12 @@ use crate::trace::Trace;
 /// step; the loaded machine's comparison, screening (no oversize passing) and the bare
 /// panel's stiffness were measured at 2e-4 and 4e-4 s (docs/machine.md), nothing beyond.
 pub const MAX_DECK_DT_S: f64 = 4.0e-4;
-/// Longest solver substep of the deck's world, s: the particles' contacts sampled at
-/// least twice per period of their Hertz frequency (`dem::params`), and the substep at
-/// which no 9 mm sphere squeezed through an 8 mm aperture (docs/machine.md).
-pub const MAX_DECK_SUBSTEP_S: f64 = 1.0e-4;
-
-/// The deck world's solver substeps for time step `dt_s`: `configured`, or the fewest
-/// that keep the substep within [`MAX_DECK_SUBSTEP_S`].
-pub fn deck_substeps(dt_s: f64, configured: Option<u32>) -> u32 {
-    configured
-        .unwrap_or_else(|| ((dt_s / MAX_DECK_SUBSTEP_S) * (1.0 - 1e-9)).ceil().max(1.0) as u32)
+/// The deck world's solver substeps for time step `dt_s` and contact softness
+/// frequency `contact_frequency_hz`: `configured`, or the fewest that sample the
+/// contacts at least twice per period (`dem::MAX_SUBSTEP_CONTACT_PERIODS`): 3 at dt
+/// 4e-4 s with the paper's smallest 4.5 mm spheres (3.5 kHz), 5 with 3 mm ones.
+pub fn deck_substeps(dt_s: f64, contact_frequency_hz: f64, configured: Option<u32>) -> u32 {
+    configured.unwrap_or_else(|| crate::dem::substeps_resolving(dt_s, contact_frequency_hz) as u32)
 }
 
 /// Gap between the floating frame's top face and the panel in the scene, m.
@@ -120,20 +116,6 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
              once per step); set testbed.dt_s=4e-4 or smaller",
         ));
     }
-    let substeps = deck_substeps(dt, tb.config().deck_solver_substeps);
-    if dt / substeps as f64 > MAX_DECK_SUBSTEP_S * (1.0 + 1e-9) {
-        let need = deck_substeps(dt, None);
-        return Err(invalid(
-            "testbed.deck_solver_substeps",
-            substeps as f64,
-            &format!(
-                "the deck's substep dt/substeps = {:.3e} s is longer than 1e-4 s, too coarse \
-                 for the particles' contacts; set testbed.deck_solver_substeps={need} or more, \
-                 or leave it unset",
-                dt / substeps as f64
-            ),
-        ));
-    }
     let config = tb.config().clone();
     let (main, floating, float_pos) = {
         let world = tb.world_mut();
@@ -168,9 +150,24 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
         ..Default::default()
     };
     let ip = &mut deck_world.integration_parameters;
-    ip.num_solver_iterations = substeps as usize;
     ip.contact_softness.natural_frequency *= config.deck_contact_frequency_scale;
     ip.static_contact_softness.natural_frequency *= config.deck_contact_frequency_scale;
+    let f = ip.contact_softness.natural_frequency;
+    let substeps = deck_substeps(dt, f, config.deck_solver_substeps);
+    if dt / substeps as f64 * f > crate::dem::MAX_SUBSTEP_CONTACT_PERIODS * (1.0 + 1e-9) {
+        let need = deck_substeps(dt, f, None);
+        return Err(invalid(
+            "testbed.deck_solver_substeps",
+            substeps as f64,
+            &format!(
+                "the deck's substep dt/substeps = {:.3e} s samples its {f:.0} Hz contacts less \
+                 than twice per period; set testbed.deck_solver_substeps={need} or more, or \
+                 leave it unset",
+                dt / substeps as f64
+            ),
+        ));
+    }
+    ip.num_solver_iterations = substeps as usize;
     let deck = PanelDeck::build(
         &mut deck_world,
         panel,
@@ -537,29 +534,30 @@ pub fn simulate(
 mod tests {
     use super::*;
 
-    /// Unset, the substeps are the fewest whose substep is at most 100 µs (a step that
-    /// is a whole multiple of it, up to rounding, needs no extra one); set, they are
-    /// taken as given.
+    /// Unset, the substeps are the fewest that sample the contact frequency at least
+    /// twice per period (a step that is a whole multiple, up to rounding, needs no
+    /// extra one); set, they are taken as given.
     #[test]
-    fn deck_substeps_keep_the_substep_within_the_bound() {
-        for (dt, want) in [
-            (5e-5, 1),
-            (1e-4, 1),
-            (2e-4, 2),
-            (2.5e-4, 3),
-            (3e-4, 3),
-            (4e-4, 4),
-        ] {
-            let n = deck_substeps(dt, None);
-            assert_eq!(n, want, "dt {dt:e}");
-            assert!(dt / n as f64 <= MAX_DECK_SUBSTEP_S * (1.0 + 1e-9));
-            if n > 1 {
+    fn deck_substeps_resolve_the_contacts() {
+        let bound = crate::dem::MAX_SUBSTEP_CONTACT_PERIODS;
+        for f in [3460.0, 5190.0, 1.0 / (2.0 * 1e-4)] {
+            for dt in [5e-5, 1e-4, 2e-4, 2.5e-4, 3e-4, 4e-4] {
+                let n = deck_substeps(dt, f, None);
                 assert!(
-                    dt / (n - 1) as f64 > MAX_DECK_SUBSTEP_S,
-                    "dt {dt:e}: fewer would do"
+                    dt / n as f64 * f <= bound * (1.0 + 1e-9),
+                    "dt {dt:e}, f {f}"
                 );
+                if n > 1 {
+                    assert!(
+                        dt / (n - 1) as f64 * f > bound,
+                        "dt {dt:e}, f {f}: fewer would do"
+                    );
+                }
             }
         }
-        assert_eq!(deck_substeps(4e-4, Some(7)), 7);
+        // At 5 kHz a 100 µs substep is exactly half a period: 4e-4 s needs 4, not 5.
+        assert_eq!(deck_substeps(4e-4, 5000.0, None), 4);
+        assert_eq!(deck_substeps(4e-4, 3460.0, None), 3);
+        assert_eq!(deck_substeps(4e-4, 3460.0, Some(7)), 7);
     }
 }

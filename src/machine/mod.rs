@@ -36,8 +36,8 @@
 //! ## Two rapier worlds
 //! The frames stay in the testbed's world with one solver substep; the deck has its
 //! own world with the particles' parameters (length unit = smallest diameter, stiff
-//! contacts) and its own substeps (`testbed.deck_solver_substeps`, by default one per
-//! 100 µs of the step, `deck_substeps`). Rapier applies a constant external force in
+//! contacts) and its own substeps (`testbed.deck_solver_substeps`, by default the fewest
+//! that sample the contacts twice per period, `deck_substeps`). Rapier applies a constant external force in
 //! every substep and integrates positions after each, so with N substeps an explicit
 //! force generator gives x_{n+1} = x_n + v_n·dt + (N+1)/(2N)·a_n·dt², v_{n+1} = v_n +
 //! a_n·dt: for N = 1 that is symplectic Euler (amplification determinant 1), for N = 4
@@ -56,6 +56,4 @@ mod deck;
 mod scene;
 
 pub use bench::bench_figures;
-pub use deck::{
-    DECK_CHANNELS, DeckState, MAX_DECK_DT_S, MAX_DECK_SUBSTEP_S, deck_substeps, install, simulate,
-};
+pub use deck::{DECK_CHANNELS, DeckState, MAX_DECK_DT_S, deck_substeps, install, simulate};

@@ -6,7 +6,7 @@
 //!
 //! - **axial** (x): before every step the tension law ([`LinkLaw`]) is advanced to the
 //!   current extension e_n, giving the tension T_n and stiffness k_n, and the whole
-//!   chain's end-of-step tensions are solved implicitly ([`AxialSolve`](super::axial::AxialSolve), one tridiagonal
+//!   chain's end-of-step tensions are solved implicitly ([`AxialSolve`], one tridiagonal
 //!   system). Each link's axial motor then applies exactly that tension: a velocity
 //!   motor driving the link shut far faster than it can move, bounded by |T'|,
 //!   saturates at the bound in every substep, along the link's current axis. Before,

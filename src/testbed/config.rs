@@ -52,10 +52,11 @@ pub struct TestbedConfig {
     /// panel element k_ez, c_dz).
     pub panel_chain_copies: u32,
     /// With a `panel_chain`: rapier solver substeps of the deck's world (the panel and
-    /// particles). Unset: ⌈dt / 100 µs⌉ (2 at dt 2e-4 s, 4 at 4e-4 s), the longest
-    /// substep the particles' contacts were validated at; a larger substep is refused
-    /// (`machine::MAX_DECK_SUBSTEP_S`). The chain's stiffness does not depend on it
-    /// (its tensions are solved exactly, docs/machine.md).
+    /// particles). Unset: the fewest whose substep samples the deck's contact frequency
+    /// at least twice per period (`dem::MAX_SUBSTEP_CONTACT_PERIODS`; 3 at dt 4e-4 s
+    /// with the paper's 4.5 mm spheres, 5 with 3 mm ones); fewer are refused. The
+    /// chain's stiffness does not depend on it (its tensions are solved exactly,
+    /// docs/machine.md).
     pub deck_solver_substeps: Option<u32>,
     /// With a `panel_chain`: the deck's contact softness frequency as a multiple of the
     /// particles' Hertz frequency (`dem::particle_integration_parameters`); 1 by default.
