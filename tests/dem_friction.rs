@@ -1,11 +1,14 @@
 //! Pairwise friction, really applied: a particle sliding on a static collider tagged
 //! panel, particle or baffle decelerates at μ g with the pair's μ (0.48, 0.45, 0.63),
-//! through the Max combine rule and through the contact-modification hook.
+//! through the Max combine rule and through the contact-modification hook, at the DEM
+//! default stepping and at the loaded machine deck's (dt 4e-4 s, 3 substeps).
 //!
 //! Expected values are Coulomb's law: while the contact slips, the friction force is
 //! μ N = μ m g, so dv/dt = −μ g for a sliding (rotation-locked) sphere; a free sphere
 //! slips at the same deceleration until v = 5/7 v₀ (its angular momentum about the
 //! contact point is conserved: m v₀ r = m v r + (2/5) m r² ω, v = ω r) and then rolls.
+
+mod common;
 
 use flipflow::dem::{
     GRAVITY_M_S2, MaterialTable, MaterialTag, PairwiseMaterials, PairwiseMode, ParticlesConfig,
@@ -19,14 +22,20 @@ const V0_M_S: f64 = 1.0;
 const SETTLE_STEPS: usize = 250;
 
 /// Velocity history `(t, v_x)` of a sphere launched at `V0_M_S` on a static slab
-/// tagged `surface`.
-fn slide(surface: MaterialTag, mode: PairwiseMode, rolling: bool) -> Vec<(f64, f64)> {
+/// tagged `surface`, stepped at `dt_s` in `substeps` solver substeps.
+fn slide(
+    surface: MaterialTag,
+    mode: PairwiseMode,
+    rolling: bool,
+    (dt_s, substeps): (f64, usize),
+) -> Vec<(f64, f64)> {
     let config = ParticlesConfig {
         pairwise: mode,
         ..ParticlesConfig::paper()
     };
     let table = config.material_table();
-    let mut world = flipflow::dem::particle_world(DT_S, RADIUS_M, 15.0);
+    let mut world = flipflow::dem::particle_world(dt_s, RADIUS_M, 15.0);
+    world.integration_parameters.num_solver_iterations = substeps;
     let ground = world.insert_body(RigidBodyBuilder::fixed());
     let slab = ColliderBuilder::cuboid(2.0, 0.01, 0.5).translation(Vector::new(0.0, -0.01, 0.0));
     world.insert_collider(table.collider(slab, surface, 0), Some(ground));
@@ -59,7 +68,7 @@ fn slide(surface: MaterialTag, mode: PairwiseMode, rolling: bool) -> Vec<(f64, f
     let mut t = 0.0;
     while t < stop_s {
         step(&mut world);
-        t += DT_S;
+        t += dt_s;
         out.push((t, world.bodies[h].linvel().x));
     }
     out
@@ -80,19 +89,21 @@ fn slope(samples: &[(f64, f64)], lo: f64, hi: f64) -> f64 {
 }
 
 fn check_deceleration(surface: MaterialTag, mode: PairwiseMode, mu: f64) {
-    let v = slide(surface, mode, false);
-    let a = -slope(&v, 0.1 * V0_M_S, 0.9 * V0_M_S);
-    let expected = mu * GRAVITY_M_S2;
-    let err = (a / expected - 1.0).abs();
-    eprintln!(
-        "{surface:?} {mode:?}: a = {a:.5}, mu g = {expected:.5}, err {:.3} %",
-        err * 100.0
-    );
-    assert!(
-        err < 0.03,
-        "{surface:?} ({mode:?}): deceleration {a:.4} m/s², expected μg = {expected:.4} (μ = {mu}), error {:.2} %",
-        err * 100.0
-    );
+    for stepping in common::dem_steppings(flipflow::dem::PAPER_RADII_M[0]) {
+        let v = slide(surface, mode, false, stepping);
+        let a = -slope(&v, 0.1 * V0_M_S, 0.9 * V0_M_S);
+        let expected = mu * GRAVITY_M_S2;
+        let err = (a / expected - 1.0).abs();
+        eprintln!(
+            "{surface:?} {mode:?} {stepping:?}: a = {a:.5}, mu g = {expected:.5}, err {:.3} %",
+            err * 100.0
+        );
+        assert!(
+            err < 0.03,
+            "{surface:?} ({mode:?}, dt and substeps {stepping:?}): deceleration {a:.4} m/s², expected μg = {expected:.4} (μ = {mu}), error {:.2} %",
+            err * 100.0
+        );
+    }
 }
 
 #[test]
@@ -116,20 +127,22 @@ fn particle_on_baffle_decelerates_at_0_63_g() {
 #[test]
 fn free_sphere_slips_at_mu_g_then_rolls_at_five_sevenths() {
     let mu = 0.48;
-    let v = slide(MaterialTag::Panel, PairwiseMode::Auto, true);
-    let roll = 5.0 / 7.0 * V0_M_S;
-    // Slip phase: from v0 down to just above the rolling speed.
-    let a = -slope(&v, roll + 0.05, 0.95 * V0_M_S);
-    assert!(
-        (a / (mu * GRAVITY_M_S2) - 1.0).abs() < 0.03,
-        "slip deceleration {a}, expected {}",
-        mu * GRAVITY_M_S2
-    );
-    let last = v.last().unwrap().1;
-    assert!(
-        (last / roll - 1.0).abs() < 0.03,
-        "rolling speed {last}, expected 5/7 v0 = {roll}"
-    );
+    for stepping in common::dem_steppings(flipflow::dem::PAPER_RADII_M[0]) {
+        let v = slide(MaterialTag::Panel, PairwiseMode::Auto, true, stepping);
+        let roll = 5.0 / 7.0 * V0_M_S;
+        // Slip phase: from v0 down to just above the rolling speed.
+        let a = -slope(&v, roll + 0.05, 0.95 * V0_M_S);
+        assert!(
+            (a / (mu * GRAVITY_M_S2) - 1.0).abs() < 0.03,
+            "{stepping:?}: slip deceleration {a}, expected {}",
+            mu * GRAVITY_M_S2
+        );
+        let last = v.last().unwrap().1;
+        assert!(
+            (last / roll - 1.0).abs() < 0.03,
+            "{stepping:?}: rolling speed {last}, expected 5/7 v0 = {roll}"
+        );
+    }
 }
 
 #[test]

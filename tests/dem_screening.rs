@@ -4,6 +4,8 @@
 //! The paper's apertures are 8 × 25 mm, so the limit radius is 4 mm (half the short
 //! side); radii 3.8 mm and 4.2 mm sit 5 % either side of it.
 
+mod common;
+
 use flipflow::dem::{
     AperturePlate, MaterialTag, PAPER_APERTURE_M, ParticleBed, ParticlesConfig, SizeClass, Tray,
     TrayConfig,
@@ -24,14 +26,20 @@ fn classes(radii: &[f64]) -> Vec<SizeClass> {
         .collect()
 }
 
-/// Drop one sphere of `radius_m` over every hole of the paper panel (still, fixed),
-/// `steps` steps; returns how many ended wholly below the plate.
-fn drop_over_holes(radius_m: f64, steps: usize) -> (usize, usize) {
+/// Drop one sphere of `radius_m` over every hole of the paper panel (still, fixed) for
+/// `duration_s`, stepped at `dt_s` in `substeps`; returns how many ended wholly below
+/// the plate, and the holes.
+fn drop_over_holes(
+    radius_m: f64,
+    duration_s: f64,
+    (dt_s, substeps): (f64, usize),
+) -> (usize, usize) {
     let plate = AperturePlate::paper_panel();
     let mut config = ParticlesConfig::paper();
     config.size_classes = classes(&[radius_m]);
     let table = config.material_table();
-    let mut world = flipflow::dem::particle_world(2e-4, radius_m, 15.0);
+    let mut world = flipflow::dem::particle_world(dt_s, radius_m, 15.0);
+    world.integration_parameters.num_solver_iterations = substeps;
     let ground = world.insert_body(RigidBodyBuilder::fixed());
     let collider = flipflow::dem::aperture_plate(&plate).unwrap();
     world.insert_collider(
@@ -53,7 +61,7 @@ fn drop_over_holes(radius_m: f64, steps: usize) -> (usize, usize) {
         );
         bodies.push(world.insert(body, ball).0);
     }
-    for _ in 0..steps {
+    for _ in 0..(duration_s / dt_s).round() as usize {
         world.step();
     }
     let bottom = -0.5 * plate.thickness_m;
@@ -66,14 +74,24 @@ fn drop_over_holes(radius_m: f64, steps: usize) -> (usize, usize) {
 
 #[test]
 fn spheres_just_smaller_than_the_aperture_fall_through_every_hole() {
-    let (below, n) = drop_over_holes(UNDER_M, 1500);
-    assert_eq!(below, n, "{below} of {n} spheres of r = {UNDER_M} m passed");
+    for stepping in common::dem_steppings(flipflow::dem::PAPER_RADII_M[0]) {
+        let (below, n) = drop_over_holes(UNDER_M, 0.3, stepping);
+        assert_eq!(
+            below, n,
+            "{stepping:?}: {below} of {n} spheres of r = {UNDER_M} m passed"
+        );
+    }
 }
 
 #[test]
 fn spheres_just_larger_than_the_aperture_stay_on_every_hole() {
-    let (below, n) = drop_over_holes(OVER_M, 1500);
-    assert_eq!(below, 0, "{below} of {n} spheres of r = {OVER_M} m passed");
+    for stepping in common::dem_steppings(flipflow::dem::PAPER_RADII_M[0]) {
+        let (below, n) = drop_over_holes(OVER_M, 0.3, stepping);
+        assert_eq!(
+            below, 0,
+            "{stepping:?}: {below} of {n} spheres of r = {OVER_M} m passed"
+        );
+    }
 }
 
 #[test]
