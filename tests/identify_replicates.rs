@@ -19,10 +19,7 @@ fn cfg(replicates: u32) -> IdentifyConfig {
 
 #[test]
 fn replicated_figures_are_the_means_of_single_runs() {
-    let panel = PanelChainConfig {
-        mount_stretch: 1.04,
-        ..Default::default()
-    };
+    let panel = PanelChainConfig::taut();
     let p = ParticlesConfig::default();
     let run = |r: u32, seed: u64| {
         identify(

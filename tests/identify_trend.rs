@@ -15,10 +15,7 @@ use flipflow::panel::{EndForce, IdentifyConfig, PanelChainConfig, identify};
 
 #[test]
 fn stiffness_and_loss_angle_rise_with_particles_and_the_fit_reproduces_k() {
-    let panel = PanelChainConfig {
-        mount_stretch: 1.04,
-        ..Default::default()
-    };
+    let panel = PanelChainConfig::taut();
     let cfg = IdentifyConfig {
         settle_s: 0.4,
         ramp_cycles: 2,

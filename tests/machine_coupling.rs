@@ -9,6 +9,8 @@
 //! - the same scenario and seed give identical traces;
 //! - particles finer than the aperture pass, coarser ones never do.
 
+mod common;
+
 use flipflow::machine::{self, DeckState};
 use flipflow::material::model::Mode;
 use flipflow::scenario::Scenario;
@@ -22,10 +24,7 @@ fn loaded(particles: usize) -> Scenario {
     };
     s.testbed.dt_s = Some(2e-4);
     s.testbed.trace_samples_per_period = 1_000_000; // every step
-    s.panel_chain = Some(flipflow::panel::PanelChainConfig {
-        mount_stretch: 1.04,
-        ..Default::default()
-    });
+    s.panel_chain = Some(flipflow::panel::PanelChainConfig::taut());
     s.particles.count = particles;
     s
 }
@@ -158,22 +157,8 @@ fn the_loaded_machine_is_deterministic() {
     let (a, da, _) = run();
     let (b, db, _) = run();
     assert!(a.len() > 300);
-    assert_bit_equal(&a, &b, "frames");
-    assert_bit_equal(&da, &db, "deck");
-}
-
-fn assert_bit_equal(a: &flipflow::trace::Trace, b: &flipflow::trace::Trace, what: &str) {
-    assert_eq!(a.len(), b.len());
-    for (x, y) in a.channels.iter().zip(&b.channels) {
-        assert!(
-            x.values
-                .iter()
-                .zip(&y.values)
-                .all(|(p, q)| p.to_bits() == q.to_bits()),
-            "{what} channel {} differs between runs",
-            x.name
-        );
-    }
+    common::assert_bit_equal(&a, &b, "frames");
+    common::assert_bit_equal(&da, &db, "deck");
 }
 
 #[test]

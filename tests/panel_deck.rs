@@ -10,10 +10,7 @@ use rapier3d_f64::prelude::{PhysicsWorld, Vector};
 #[test]
 fn deck_spawns_inside_its_walls_and_moves_them() {
     let mut world = PhysicsWorld::default();
-    let panel = PanelChainConfig {
-        mount_stretch: 1.04,
-        ..Default::default()
-    };
+    let panel = PanelChainConfig::taut();
     let particles = ParticlesConfig {
         count: 60,
         ..Default::default()

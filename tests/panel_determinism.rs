@@ -5,10 +5,7 @@ use flipflow::dem::ParticlesConfig;
 use flipflow::panel::{IdentificationRig, IdentifyConfig, PanelChainConfig};
 
 fn run(seed: u64) -> (Vec<f64>, Vec<f64>) {
-    let panel = PanelChainConfig {
-        mount_stretch: 1.04,
-        ..Default::default()
-    };
+    let panel = PanelChainConfig::taut();
     let cfg = IdentifyConfig {
         settle_s: 0.1,
         ramp_cycles: 1,

@@ -11,10 +11,7 @@ use rapier3d_f64::prelude::Vector;
 
 #[test]
 fn no_particle_passes_the_panel_while_a_bed_settles() {
-    let panel = PanelChainConfig {
-        mount_stretch: 1.04,
-        ..Default::default()
-    };
+    let panel = PanelChainConfig::taut();
     let cfg = IdentifyConfig::default();
     let particles = ParticlesConfig {
         count: 400,

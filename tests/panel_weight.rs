@@ -31,10 +31,7 @@ fn clamp_reactions_balance_the_bare_panel_weight() {
 
 #[test]
 fn clamp_reactions_balance_panel_and_a_hundred_particles() {
-    let panel = PanelChainConfig {
-        mount_stretch: 1.04,
-        ..Default::default()
-    };
+    let panel = PanelChainConfig::taut();
     let cfg = IdentifyConfig::default();
     let particles = ParticlesConfig {
         count: 100,

@@ -2,6 +2,8 @@
 //! machine against the closed-form steady state of Eq. 18, convergence in dt, and
 //! bitwise determinism.
 
+mod common;
+
 use flipflow::analysis::cycles::harmonic;
 use flipflow::scenario::{Scenario, X0Policy};
 use flipflow::testbed::{self, Testbed, components::FrameRole};
@@ -191,17 +193,7 @@ fn same_scenario_twice_gives_bitwise_identical_traces() {
     let s = frames();
     let a = testbed::simulate(&s, Some(0.5)).unwrap();
     let b = testbed::simulate(&s, Some(0.5)).unwrap();
-    assert_eq!(a.len(), b.len());
-    for (ca, cb) in a.channels.iter().zip(&b.channels) {
-        assert!(
-            ca.values
-                .iter()
-                .zip(&cb.values)
-                .all(|(x, y)| x.to_bits() == y.to_bits()),
-            "{}",
-            ca.name
-        );
-    }
+    common::assert_bit_equal(&a, &b, "frames");
 }
 
 #[test]

@@ -176,29 +176,25 @@ fn write_loaded_outputs(
             .collect()
     };
     let last = t_end - 1.0;
-    let charts = [
-        Chart::new("x1: main frame, last second", "t (s)", "x1 (mm)")
+    // One frame coordinate over the last second, both engines.
+    let both = |title: &str, y_label: &str, ch: &str| {
+        Chart::new(title, "t (s)", y_label)
             .with(Series::line(
                 "lumped (k_ez, c_dz)",
-                window(lumped, "x1_m", 1e3, last),
+                window(lumped, ch, 1e3, last),
             ))
             .with(Series::line(
                 "testbed (panel chain + particles)",
-                window(testbed, "x1_m", 1e3, last),
-            )),
-        Chart::new(
+                window(testbed, ch, 1e3, last),
+            ))
+    };
+    let charts = [
+        both("x1: main frame, last second", "x1 (mm)", "x1_m"),
+        both(
             "x2: floating relative to main, last second",
-            "t (s)",
             "x2 (mm)",
-        )
-        .with(Series::line(
-            "lumped (k_ez, c_dz)",
-            window(lumped, "x2_m", 1e3, last),
-        ))
-        .with(Series::line(
-            "testbed (panel chain + particles)",
-            window(testbed, "x2_m", 1e3, last),
-        )),
+            "x2_m",
+        ),
         Chart::new(
             "deck forces on the frames, last second",
             "t (s)",

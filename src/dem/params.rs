@@ -39,9 +39,9 @@ pub const DEFAULT_MAX_SPEED_M_S: f64 = 15.0;
 /// softness) keep every physics check of the crate (pairwise friction, restitution,
 /// aperture blocking, screening, deck penetration under a bed) and cost 0.78–0.91×
 /// per step of 4 (docs/dem.md); 1 substep (h = 200 µs) lets a screened particle come
-/// back up through an aperture (the screening counter's test fails). The panel
-/// chain's joint motors were verified at 4 substeps (DESIGN.md §2): a world that adds
-/// the chain should check it at 2 or set `num_solver_iterations` back to 4.
+/// back up through an aperture (the screening counter's test fails). The loaded
+/// machine's deck picks its own count by [`substeps_resolving`] (the panel chain's
+/// tensions do not depend on it, docs/machine.md).
 pub const DEFAULT_SOLVER_SUBSTEPS: usize = 2;
 
 /// Longest solver substep as a fraction of the contact softness period 1/f: the

@@ -37,10 +37,7 @@ pub fn bench_scenario(count: usize, dt_s: f64) -> Scenario {
     };
     s.testbed.dt_s = Some(dt_s);
     s.machine.exciter.omega_rad_s = OMEGA_RAD_S;
-    let mut panel = crate::panel::PanelChainConfig {
-        mount_stretch: 1.04,
-        ..Default::default()
-    };
+    let mut panel = crate::panel::PanelChainConfig::taut();
     panel.width_m *= (count as f64 / crate::dem::PAPER_PARTICLE_COUNT as f64).max(1.0);
     s.panel_chain = Some(panel);
     s.particles.count = count;

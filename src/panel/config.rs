@@ -71,7 +71,20 @@ impl Default for PanelChainConfig {
     }
 }
 
+/// Mount stretch of the taut panel (4 % pretension across the span), as
+/// `worlds/panel_identify.ron` and the loaded worlds mount it: the bed's weight then
+/// sags it only slightly (docs/panel.md, "Slack vs taut").
+pub const TAUT_MOUNT_STRETCH: f64 = 1.04;
+
 impl PanelChainConfig {
+    /// The default panel mounted taut ([`TAUT_MOUNT_STRETCH`]).
+    pub fn taut() -> Self {
+        Self {
+            mount_stretch: TAUT_MOUNT_STRETCH,
+            ..Default::default()
+        }
+    }
+
     /// Gross cross-section carrying the tension, width × thickness, m².
     pub fn cross_section_m2(&self) -> f64 {
         self.width_m * self.thickness_m

@@ -40,10 +40,7 @@ pub use tension::LinkLaw;
 /// panel (dt 1e-4 s, 4 substeps, `dem` integration parameters), world building and
 /// settling excluded.
 pub fn bench_figures() -> Vec<crate::bench::Figure> {
-    let panel = PanelChainConfig {
-        mount_stretch: 1.04,
-        ..Default::default()
-    };
+    let panel = PanelChainConfig::taut();
     let cfg = IdentifyConfig::default();
     let per_step = |particles: usize, settle_s: f64, steps: usize| {
         let p = crate::dem::ParticlesConfig {

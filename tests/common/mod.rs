@@ -34,3 +34,19 @@ pub fn dem_steppings(min_radius_m: f64) -> [(f64, usize); 2] {
         ),
     ]
 }
+
+/// Assert that traces `a` and `b` hold the same samples bit for bit, channel by
+/// channel (`what` names them in the message).
+pub fn assert_bit_equal(a: &flipflow::trace::Trace, b: &flipflow::trace::Trace, what: &str) {
+    assert_eq!(a.len(), b.len(), "{what}: sample counts differ");
+    for (x, y) in a.channels.iter().zip(&b.channels) {
+        assert!(
+            x.values
+                .iter()
+                .zip(&y.values)
+                .all(|(p, q)| p.to_bits() == q.to_bits()),
+            "{what} channel {} differs between runs",
+            x.name
+        );
+    }
+}
