@@ -1,6 +1,6 @@
 //! Screening with 2 and with 4 solver substeps over several seeds (issue 6: does the
 //! cheaper substep count change the screening result?). The world of
-//! `tests/dem_screening.rs`: 240 spheres, half 5 % below and half 5 % above the
+//! `tests/suite/dem_screening.rs`: 240 spheres, half 5 % below and half 5 % above the
 //! aperture's half-width, on the paper's apertured panel vibrated at 9.58 mm /
 //! 70 rad/s for 0.6 s.
 //!

@@ -261,12 +261,26 @@ pub fn bench_figures() -> Vec<Figure> {
             "",
         ));
         let st = &r.stages;
-        for (what, x) in [
+        if !super::profile::STAGE_TIMES_ENABLED {
+            out.push(fig(
+                "share of a step by rapier stage",
+                0.0,
+                "",
+                "not measured: build with --features profiler",
+            ));
+        }
+        let split = [
             ("solver", st.solver_s),
             ("narrow phase", st.narrow_phase_s),
             ("broad phase", st.broad_phase_s),
             ("islands, CCD, update, other", st.other_s()),
-        ] {
+        ];
+        let measured = if super::profile::STAGE_TIMES_ENABLED {
+            &split[..]
+        } else {
+            &[]
+        };
+        for &(what, x) in measured {
             out.push(fig(
                 &format!("share of a step: {what}"),
                 100.0 * x / st.step_s.max(f64::MIN_POSITIVE),

@@ -60,6 +60,7 @@ pub use params::{
     hertz_contact_frequency_hz, particle_body, particle_integration_parameters, particle_world,
     substeps_resolving,
 };
+pub use profile::STAGE_TIMES_ENABLED;
 pub use screening::{ClassTally, ScreeningCounter, ScreeningSummary};
 pub use spawn::{MAX_TRIES, SpawnedParticle, class_counts, spawn_particles, sphere_volume};
 pub use tray::{

@@ -62,6 +62,10 @@ pub fn contact_counts(world: &PhysicsWorld) -> ContactCounts {
     }
 }
 
+/// Whether rapier's stage timers are compiled in (`--features profiler`); without them
+/// every [`StageTimes`] reads zero and the benchmarks leave the stage split out.
+pub const STAGE_TIMES_ENABLED: bool = cfg!(feature = "profiler");
+
 /// Wall time of rapier's stages over one or more steps, s (rapier's `profiler`
 /// counters; wall clock, so a preempted step inflates whichever stage was running).
 #[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]

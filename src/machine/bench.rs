@@ -208,6 +208,15 @@ pub fn bench_figures() -> anyhow::Result<Vec<Figure>> {
         ));
         let st = &t.deck_stages;
         let pct = |x: f64| 100.0 * x / t.step_s;
+        if !crate::dem::STAGE_TIMES_ENABLED {
+            out.push(Figure::new(
+                format!("{tag}: step split"),
+                0.0,
+                "",
+                "not measured: build with --features profiler",
+            ));
+            continue;
+        }
         out.push(Figure::new(
             format!("{tag}: step split"),
             pct(st.solver_s),

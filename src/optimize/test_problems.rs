@@ -10,7 +10,7 @@
 //!   `x1² + x2² ≤ 225`, `x1 − 3·x2 + 10 ≤ 0`. Front: mostly `x1 = −2.5`,
 //!   `x2 ∈ [2.5, √218.75]` (the line `f1 + f2 = −1/4`, since
 //!   `f1 + f2 = x1² + 5·x1 + 6 ≥ −1/4`), extended at its ends along the two
-//!   constraint boundaries (see `tests/nsga2_constrained.rs`).
+//!   constraint boundaries (see `tests/suite/nsga2_constrained.rs`).
 //! - TNK (Tanaka et al. 1995): `x ∈ [0, π]²` (lower bound 1e-12 to keep atan
 //!   defined), `f = x`, `g1 = 1 + 0.1·cos(16·atan(x1/x2)) − x1² − x2² ≤ 0`,
 //!   `g2 = (x1 − 0.5)² + (x2 − 0.5)² − 0.5 ≤ 0`. The front lies on `g1 = 0`.

@@ -32,7 +32,7 @@ pub const SOE_WINDOW: usize = 16;
 /// Trapezoid step in ln s for the tail quadrature: the tail weights come out within
 /// 1e-4 of the exact ones (test below), which over a 6 s baseline run keeps the
 /// viscous force within about 1e-7 of its peak of the full-memory reference
-/// (`tests/lumped_fractional.rs` requires 1e-3); 0.5 gives 1e-6 at 40 % more nodes.
+/// (`tests/suite/lumped_fractional.rs` requires 1e-3); 0.5 gives 1e-6 at 40 % more nodes.
 const SOE_LOG_STEP: f64 = 0.7;
 /// Smallest decay rate s of the tail quadrature (per step). Memory older than about
 /// 1/s_min steps is neglected; the neglected weight over N steps is about

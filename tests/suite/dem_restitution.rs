@@ -8,7 +8,7 @@
 //! over the impact speed should be `e`, and the rebound height over the drop height
 //! `e²` (free flight both ways: `v² = 2 g h`).
 
-mod common;
+use crate::common;
 
 use flipflow::dem::{GRAVITY_M_S2, MaterialTag, ParticlesConfig, particle_body};
 use rapier3d_f64::prelude::{ColliderBuilder, RigidBodyBuilder, Vector};

@@ -3,7 +3,7 @@
 //! error naming the file and field, a non-zero exit and no output file; `compare`
 //! exits non-zero beyond its tolerance.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};

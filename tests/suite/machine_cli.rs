@@ -4,7 +4,7 @@
 //! with one line naming the file, the field and the fix, and no recording is left
 //! behind.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -9,7 +9,7 @@
 //! - the same scenario and seed give identical traces;
 //! - particles finer than the aperture pass, coarser ones never do.
 
-mod common;
+use crate::common;
 
 use flipflow::machine::{self, DeckState};
 use flipflow::material::model::Mode;
@@ -109,7 +109,7 @@ fn a_bare_panel_moves_the_frames_like_its_lumped_stiffness() {
         let lumped_trace = flipflow::lumped::simulate(&lumped).unwrap().trace;
         let c = testbed::compare_traces(&lumped, &lumped_trace, &trace).unwrap();
         // The frames alone differ from the lumped model by 0.3–0.4 % at dt 2e-4 (the
-        // explicit first-order update, tests/testbed_compare.rs), twice that at 4e-4;
+        // explicit first-order update, tests/suite/testbed_compare.rs), twice that at 4e-4;
         // the Ogden law is linear to 1 % over the ±0.7 % strain of the stroke.
         assert!(
             c.within(1.0, 1.0),

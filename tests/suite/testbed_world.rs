@@ -2,7 +2,7 @@
 //! machine against the closed-form steady state of Eq. 18, convergence in dt, and
 //! bitwise determinism.
 
-mod common;
+use crate::common;
 
 use flipflow::analysis::cycles::harmonic;
 use flipflow::scenario::{Scenario, X0Policy};

@@ -4,7 +4,7 @@
 //! The paper's apertures are 8 × 25 mm, so the limit radius is 4 mm (half the short
 //! side); radii 3.8 mm and 4.2 mm sit 5 % either side of it.
 
-mod common;
+use crate::common;
 
 use flipflow::dem::{
     AperturePlate, MaterialTag, PAPER_APERTURE_M, ParticleBed, ParticlesConfig, SizeClass, Tray,

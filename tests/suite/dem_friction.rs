@@ -8,7 +8,7 @@
 //! slips at the same deceleration until v = 5/7 v₀ (its angular momentum about the
 //! contact point is conserved: m v₀ r = m v r + (2/5) m r² ω, v = ω r) and then rolls.
 
-mod common;
+use crate::common;
 
 use flipflow::dem::{
     GRAVITY_M_S2, MaterialTable, MaterialTag, PairwiseMaterials, PairwiseMode, ParticlesConfig,

@@ -1,7 +1,7 @@
 //! Contract: bad input gets a one-line error naming the file and the field (with
 //! line:column for syntax), a non-zero exit, and no output file.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

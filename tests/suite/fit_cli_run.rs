@@ -1,7 +1,7 @@
 //! `flipflow fit` end to end: outputs on good data, a non-zero exit and no output
 //! file on bad data.
 
-mod common;
+use crate::common;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

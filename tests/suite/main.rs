@@ -1,0 +1,53 @@
+//! flipflow's integration tests, one module per contract, linked into one test binary
+//! (one link instead of one per file). Run one module with
+//! `cargo test --release --test suite MODULE::`.
+
+mod cli_bad_input;
+mod cli_commands;
+mod common;
+mod dem_contact_stiffness;
+mod dem_determinism;
+mod dem_friction;
+mod dem_restitution;
+mod dem_screening;
+mod dem_spawn;
+mod fit_cli_args;
+mod fit_cli_run;
+mod identify_cli;
+mod identify_full;
+mod identify_replicates;
+mod identify_trend;
+mod lumped_calibration;
+mod lumped_convergence;
+mod lumped_determinism;
+mod lumped_fractional;
+mod lumped_linear;
+mod lumped_motion_class;
+mod machine_cli;
+mod machine_coupling;
+mod material_csv;
+mod material_energy;
+mod material_eq6;
+mod material_fit;
+mod material_spec;
+mod nsga2_constrained;
+mod nsga2_determinism;
+mod nsga2_settings;
+mod nsga2_sorting;
+mod nsga2_zdt;
+mod optimize_cli;
+mod optimize_consistency;
+mod optimize_design;
+mod panel_deck;
+mod panel_determinism;
+mod panel_relaxation;
+mod panel_settle_stiff;
+mod panel_stretch;
+mod panel_weight;
+mod record_roundtrip;
+mod run_cli_commands;
+mod run_cli_interrupt;
+mod testbed_compare;
+mod testbed_force_balance;
+mod testbed_layout_topics;
+mod testbed_world;
