@@ -11,6 +11,7 @@ pub mod analysis;
 pub mod bench;
 pub mod cli;
 pub mod dem;
+pub mod engine;
 pub mod lumped;
 pub mod machine;
 pub mod material;

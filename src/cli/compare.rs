@@ -126,16 +126,25 @@ fn compare_loaded(
         .expect("valid template")
         .progress_chars("=> "),
     );
-    let (trace, deck, screening) = crate::machine::simulate(scenario, None, |done, all| {
-        pb.set_length(all);
-        pb.set_position(done);
-    })
+    let mut observe = |p: &crate::engine::Progress| {
+        pb.set_length(p.steps);
+        pb.set_position(p.step);
+    };
+    let crate::machine::MachineRun {
+        trace,
+        deck_trace: deck,
+        screening,
+        ..
+    } = crate::machine::simulate(
+        scenario,
+        crate::engine::RunOptions::default().with_observer(&mut observe),
+    )
     .with_context(|| format!("running the loaded testbed of {}", scenario.origin()))?;
     pb.finish_and_clear();
     if !quiet {
         crate::cli::common::print_screening(&screening, None, None, scenario.solver.duration_s);
     }
-    let lumped = crate::lumped::simulate(scenario)
+    let lumped = crate::lumped::simulate(scenario, crate::engine::RunOptions::default())
         .with_context(|| format!("running the lumped model of {}", scenario.origin()))?
         .trace;
     let c = testbed::compare_traces(scenario, &lumped, &trace)?;

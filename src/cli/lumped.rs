@@ -51,7 +51,8 @@ struct Summary<'a> {
 /// Run the command.
 pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
     let s = args.scenario.load()?;
-    let run = lumped::simulate(&s).with_context(|| format!("{}: lumped simulation", s.origin()))?;
+    let run = lumped::simulate(&s, crate::engine::RunOptions::default())
+        .with_context(|| format!("{}: lumped simulation", s.origin()))?;
     let mut files = Vec::new();
     if !args.no_files {
         files = write_outputs(&s, &run, &out_dir(&args.out, &s))?;

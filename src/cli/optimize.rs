@@ -9,7 +9,7 @@ use anyhow::Context;
 use clap::Args;
 
 use super::common::{print_json, progress};
-use crate::lumped::{self, Detail};
+use crate::lumped;
 use crate::optimize::dynamic_stiffness::dynamic_stiffness_curve;
 use crate::optimize::spring_design::{
     PAPER_BASELINE_GAMMA_PCT, PAPER_PARETO_GAMMA_PCT, SpringAssessment, SpringDesign,
@@ -334,7 +334,10 @@ fn write_outputs(
     let s = problem.scenario();
     let mut portraits = Vec::new();
     for (i, p) in points.iter().take(MAX_PORTRAITS).enumerate() {
-        let run = lumped::simulate_with(&problem.with_spring(&p.elastic_poly), Detail::Motion)?;
+        let run = lumped::simulate(
+            &problem.with_spring(&p.elastic_poly),
+            crate::engine::RunOptions::motion(),
+        )?;
         let (phase, poincare) = super::common::steady_phase_portrait(&run, s);
         portraits.push(
             Chart::new(

@@ -14,13 +14,12 @@ use anyhow::{Context, bail};
 use clap::Args;
 
 use crate::cli::common::{ScenarioArgs, print_json};
+use crate::engine::{RunEnd, RunOptions};
 use crate::record::Metadata;
-use crate::testbed::{self, RunEnd, Testbed};
+use crate::testbed::{self, Testbed};
 
 /// Exit status after an interrupted run (128 + SIGINT), as shells report it.
 pub const EXIT_INTERRUPTED: i32 = 130;
-/// Progress bar updates per run.
-const PROGRESS_UPDATES: u64 = 400;
 
 /// Arguments of `flipflow run`.
 #[derive(Debug, Args)]
@@ -107,14 +106,18 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
             .progress_chars("=> "),
     );
     let started = Instant::now();
-    let end = tb.run(steps, &stop, (steps / PROGRESS_UPDATES).max(1), |done| {
-        let sim = done as f64 * dt;
+    let mut observe = |p: &crate::engine::Progress| {
+        let sim = p.simulated_s();
         let rtf = sim / started.elapsed().as_secs_f64().max(1e-9);
-        pb.set_position(done);
+        pb.set_position(p.step);
         pb.set_message(format!(
             "t = {sim:.3} / {duration:.3} s  {rtf:.2}× real time"
         ));
-    });
+    };
+    let mut options = RunOptions::for_duration(duration)
+        .with_stop(&stop)
+        .with_observer(&mut observe);
+    let end = tb.run(&mut options);
     pb.finish_and_clear();
     let end = end.context("running the testbed")?;
     let wall = started.elapsed().as_secs_f64();

@@ -3,8 +3,8 @@
 use crate::bench::{Figure, median_seconds};
 use crate::scenario::{FractionalMethod, Scenario};
 
+use super::simulate;
 use super::sweep::{linspace, sweep};
-use super::{Detail, simulate_with};
 
 /// The lumped figures: one 6 s baseline run at 512 steps per period (fast and
 /// reference fractional methods) and a 91-point sweep on all cores.
@@ -13,7 +13,7 @@ pub fn figures() -> anyhow::Result<Vec<Figure>> {
     s.validate()?;
     let mut out = Vec::new();
     let t = median_seconds(15, || {
-        simulate_with(&s, Detail::Motion).expect("baseline runs");
+        simulate(&s, crate::engine::RunOptions::motion()).expect("baseline runs");
     });
     out.push(Figure::new(
         "lumped: 6 s baseline, 512 steps/period (SOE)",
@@ -22,7 +22,7 @@ pub fn figures() -> anyhow::Result<Vec<Figure>> {
         "<= 5 ms",
     ));
     let t = median_seconds(15, || {
-        simulate_with(&s, Detail::Full).expect("baseline runs");
+        simulate(&s, crate::engine::RunOptions::default()).expect("baseline runs");
     });
     out.push(Figure::new(
         "lumped: same, full trace (11 channels)",
@@ -33,7 +33,7 @@ pub fn figures() -> anyhow::Result<Vec<Figure>> {
     let mut gl = s.clone();
     gl.machine.shear_springs.viscous.method = FractionalMethod::GrunwaldLetnikov;
     let t = median_seconds(1, || {
-        simulate_with(&gl, Detail::Motion).expect("baseline runs");
+        simulate(&gl, crate::engine::RunOptions::motion()).expect("baseline runs");
     });
     out.push(Figure::new(
         "lumped: same, full Grünwald–Letnikov memory",

@@ -8,7 +8,7 @@
 
 use crate::scenario::Scenario;
 
-use super::{Detail, LumpedError, simulate_with};
+use super::{LumpedError, simulate};
 
 /// Relative accuracy of the calibrated amplitude.
 pub const CALIBRATION_TOLERANCE: f64 = 1e-5;
@@ -31,7 +31,10 @@ pub struct Calibration {
 fn x2_at(s: &Scenario, r: f64) -> Result<f64, LumpedError> {
     let mut s = s.clone();
     s.machine.exciter.eccentricity_m = r;
-    Ok(simulate_with(&s, Detail::Motion)?.steady.x2.steady_mean)
+    Ok(simulate(&s, crate::engine::RunOptions::motion())?
+        .steady
+        .x2
+        .steady_mean)
 }
 
 /// Find r such that the steady x2 amplitude (the scenario's convention) is `target_m`.

@@ -14,6 +14,7 @@ pub use cases::{PaperCase, PaperCases, paper_cases};
 pub use model::{Forces, LumpedModel, State};
 
 use crate::analysis::{self, CycleAmplitudes, Motion, SteadyWindow};
+use crate::engine::{RunEnd, RunOptions};
 use crate::scenario::Scenario;
 use crate::spring::SpringError;
 use crate::trace::Trace;
@@ -54,14 +55,7 @@ pub enum LumpedError {
     Search(String),
 }
 
-/// How much of the run is kept in the trace.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Detail {
-    /// Every channel (displacements, velocities, every force, x0).
-    Full,
-    /// Displacements and velocities only (sweeps, optimisation).
-    Motion,
-}
+pub use crate::engine::Detail;
 
 /// Steady-state results of a run.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -85,8 +79,10 @@ pub struct SteadyState {
 pub struct LumpedRun {
     /// The time history.
     pub trace: Trace,
-    /// Its steady-state reduction.
+    /// Its steady-state reduction (of the steps that ran, when interrupted).
     pub steady: SteadyState,
+    /// Whether every step ran.
+    pub end: RunEnd,
 }
 
 /// Trace channel names and units, in order, for [`Detail::Full`].
@@ -104,22 +100,19 @@ pub const FULL_CHANNELS: [(&str, &str); 11] = [
     ("rss_x0_m", "m"),
 ];
 
-/// Simulate a validated scenario, keeping every channel.
-pub fn simulate(s: &Scenario) -> Result<LumpedRun, LumpedError> {
-    simulate_with(s, Detail::Full)
-}
-
-/// Simulate a validated scenario with the given trace detail.
-pub fn simulate_with(s: &Scenario, detail: Detail) -> Result<LumpedRun, LumpedError> {
+/// Simulate a validated scenario under `options` (duration, stop flag, observer, trace
+/// detail).
+pub fn simulate(s: &Scenario, mut options: RunOptions) -> Result<LumpedRun, LumpedError> {
+    let detail = options.detail;
     let mut model = LumpedModel::new(s)?;
     let dt = model.dt_s();
-    let n_steps = (s.solver.duration_s / dt).round() as usize;
+    let n_steps = (options.duration_or(s.solver.duration_s) / dt).round() as u64;
     let channels: &[(&str, &str)] = match detail {
         Detail::Full => &FULL_CHANNELS,
         Detail::Motion => &FULL_CHANNELS[..4],
     };
     let mut trace = Trace::new(channels);
-    trace.reserve(n_steps + 1);
+    trace.reserve(n_steps as usize + 1);
     let mut row = vec![0.0; channels.len()];
     let mut record = |m: &LumpedModel, trace: &mut Trace| {
         let st = m.state();
@@ -139,12 +132,19 @@ pub fn simulate_with(s: &Scenario, detail: Detail) -> Result<LumpedRun, LumpedEr
         trace.push(st.t_s, &row);
     };
     record(&model, &mut trace);
-    for _ in 0..n_steps {
+    let mut end = RunEnd::Completed;
+    let mut lp = options.step_loop(n_steps, dt);
+    for i in 0..n_steps {
+        if lp.stopped() {
+            end = RunEnd::Interrupted;
+            break;
+        }
         model.step()?;
         record(&model, &mut trace);
+        lp.tick(i + 1);
     }
     let steady = analyse(s, &trace, dt);
-    Ok(LumpedRun { trace, steady })
+    Ok(LumpedRun { trace, steady, end })
 }
 
 /// Steady-state reduction of a trace with channels `x1_m`, `x2_m`, `v2_m_s`.

@@ -8,7 +8,7 @@ use rayon::prelude::*;
 use crate::analysis::MotionClass;
 use crate::scenario::Scenario;
 
-use super::{Detail, LumpedError, simulate_with};
+use super::{LumpedError, simulate};
 
 /// One point of a sweep.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
@@ -55,7 +55,7 @@ pub fn sweep(
         .map(|&w| {
             let mut s = base.clone();
             s.machine.exciter.omega_rad_s = w;
-            let run = simulate_with(&s, Detail::Motion)?;
+            let run = simulate(&s, crate::engine::RunOptions::motion())?;
             on_done();
             let st = run.steady;
             Ok(SweepPoint {

@@ -5,6 +5,7 @@ use rapier3d_f64::prelude::{PhysicsWorld, Vector};
 
 use super::scene;
 use crate::dem::{DEFAULT_MAX_SPEED_M_S, ScreeningCounter, ScreeningSummary};
+use crate::engine::{RunEnd, RunOptions};
 use crate::panel::End;
 use crate::panel::deck::PanelDeck;
 use crate::record::ScalarChannel;
@@ -503,31 +504,34 @@ fn deck_record(
     }
 }
 
-/// Run the loaded machine of `scenario` headless for `duration_s` (its solver duration
-/// when `None`), calling `progress(steps_done, steps)` now and then; returns the frames'
-/// trace, the deck's trace and the screening counts.
-pub fn simulate(
-    scenario: &Scenario,
-    duration_s: Option<f64>,
-    mut progress: impl FnMut(u64, u64),
-) -> Result<(Trace, Trace, ScreeningSummary), TestbedError> {
+/// A finished (or stopped) run of the loaded machine.
+#[derive(Debug, Clone)]
+pub struct MachineRun {
+    /// The frames' trace.
+    pub trace: Trace,
+    /// The deck's trace ([`DECK_CHANNELS`]).
+    pub deck_trace: Trace,
+    /// The screening counts.
+    pub screening: ScreeningSummary,
+    /// Whether every step ran.
+    pub end: RunEnd,
+}
+
+/// Run the loaded machine of `scenario` headless under `options`.
+pub fn simulate(scenario: &Scenario, mut options: RunOptions) -> Result<MachineRun, TestbedError> {
     let mut tb = Testbed::new(scenario)?;
     install(&mut tb, scenario)?;
-    let steps =
-        crate::testbed::steps_for(duration_s.unwrap_or(scenario.solver.duration_s), tb.dt_s());
-    let every = (steps / 200).max(1);
-    tb.run(
-        steps,
-        &std::sync::atomic::AtomicBool::new(false),
-        every,
-        |d| progress(d, steps),
-    )?;
+    let end = tb.run(&mut options)?;
     let deck = tb
         .world_mut()
         .remove_resource::<DeckState>()
         .expect("installed above");
-    let summary = deck.screening.summary();
-    Ok((tb.take_trace(), deck.trace, summary))
+    Ok(MachineRun {
+        trace: tb.take_trace(),
+        deck_trace: deck.trace,
+        screening: deck.screening.summary(),
+        end,
+    })
 }
 
 #[cfg(test)]

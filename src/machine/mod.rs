@@ -56,4 +56,6 @@ mod deck;
 mod scene;
 
 pub use bench::bench_figures;
-pub use deck::{DECK_CHANNELS, DeckState, MAX_DECK_DT_S, deck_substeps, install, simulate};
+pub use deck::{
+    DECK_CHANNELS, DeckState, MAX_DECK_DT_S, MachineRun, deck_substeps, install, simulate,
+};

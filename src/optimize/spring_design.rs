@@ -12,7 +12,7 @@
 //! - N, the motion complexity of the nominal run (Table 4's number of resonance
 //!   frequencies; 1 for period-1), from [`crate::analysis::complexity`].
 //!
-//! Both runs and γ come from [`crate::lumped`] (its `simulate_with`, case overrides
+//! Both runs and γ come from [`crate::lumped`] (its `simulate`, case overrides
 //! and `gamma_pct`), so `flipflow lumped` runs of the same cases reproduce γ exactly.
 //! Constraints (feasible when ≤ 0): `g1 = 1` for a spring whose simulation fails
 //! (Newton, divergence, no steady amplitude), else 0, so the search avoids it; and,
@@ -27,7 +27,7 @@ use std::collections::HashMap;
 use std::sync::Mutex;
 
 use crate::analysis::MotionClass;
-use crate::lumped::{self, Detail, LumpedError, SteadyState};
+use crate::lumped::{self, LumpedError, SteadyState};
 use crate::scenario::Scenario;
 
 use super::problem::{Evaluation, Problem};
@@ -145,8 +145,8 @@ impl SpringDesign {
         changed_s
             .apply_overrides(&self.changed_overrides)
             .map_err(|e| LumpedError::Search(e.to_string()))?;
-        let nominal = lumped::simulate_with(&nominal_s, Detail::Motion)?.steady;
-        let changed = lumped::simulate_with(&changed_s, Detail::Motion)?.steady;
+        let nominal = lumped::simulate(&nominal_s, crate::engine::RunOptions::motion())?.steady;
+        let changed = lumped::simulate(&changed_s, crate::engine::RunOptions::motion())?.steady;
         Ok(SpringAssessment {
             elastic_poly: poly.to_vec(),
             gamma_pct: lumped::cases::gamma_pct(nominal.x2.steady_mean, changed.x2.steady_mean),

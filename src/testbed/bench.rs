@@ -1,7 +1,7 @@
 //! Speed figures of the testbed for `flipflow bench`: steps per second of the frames
 //! world (x_only, 70 rad/s, defaults), with and without an MCAP recording.
 
-use std::sync::atomic::AtomicBool;
+use crate::engine::RunOptions;
 
 use super::Testbed;
 use crate::bench::{Figure, median_seconds};
@@ -20,8 +20,10 @@ fn steps_per_s(scenario: &Scenario, record_to: Option<&std::path::Path>) -> f64 
             let meta = Metadata::new("testbed", &scenario.to_ron(), scenario.seed, tb.dt_s());
             tb.start_recording(p, &meta).expect("recording opens");
         }
-        tb.run(BENCH_STEPS, &AtomicBool::new(false), u64::MAX, |_| {})
-            .expect("bench run");
+        tb.run(&mut RunOptions::for_duration(
+            BENCH_STEPS as f64 * tb.dt_s(),
+        ))
+        .expect("bench run");
         tb.finish_recording().expect("recording finishes");
     });
     BENCH_STEPS as f64 / secs

@@ -3,6 +3,7 @@
 
 use crate::analysis::SteadyWindow;
 use crate::analysis::cycles::{amplitudes, cycle_bounds, per_cycle, steady_window};
+use crate::engine::RunOptions;
 use crate::scenario::Scenario;
 use crate::trace::Trace;
 
@@ -140,13 +141,13 @@ pub fn compare_traces(
 
 /// Run the lumped model and the testbed on `scenario` and compare them.
 pub fn compare(scenario: &Scenario) -> Result<Comparison, TestbedError> {
-    let testbed = super::simulate(scenario, None)?;
+    let testbed = super::simulate(scenario, RunOptions::default())?.trace;
     let lumped = lumped_trace(scenario)?;
     compare_traces(scenario, &lumped, &testbed)
 }
 
 fn lumped_trace(scenario: &Scenario) -> Result<Trace, TestbedError> {
-    Ok(crate::lumped::simulate(scenario)?.trace)
+    Ok(crate::lumped::simulate(scenario, RunOptions::default())?.trace)
 }
 
 /// Steady-state amplitudes and phases of one trace (x1, x2).

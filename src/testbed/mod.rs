@@ -52,10 +52,11 @@ pub mod resources;
 pub mod systems;
 mod world;
 
+pub use crate::engine::RunEnd;
 pub use bench::bench_figures;
 pub use compare::{
     Comparison, SignalComparison, SteadyAmplitudes, compare, compare_traces, steady_amplitudes,
 };
 pub use config::{DEFAULT_STEPS_PER_PERIOD, TestbedConfig};
 pub use error::TestbedError;
-pub use world::{GRAVITY_M_S2, RunEnd, Testbed, simulate, steps_for};
+pub use world::{GRAVITY_M_S2, Testbed, TestbedRun, simulate, steps_for};

@@ -1,7 +1,5 @@
 //! [`Testbed`]: the bevy_ecs world of the frames machine and its fixed schedule.
 
-use std::sync::atomic::{AtomicBool, Ordering};
-
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::SingleThreadedExecutor;
 use rapier3d_f64::prelude::{
@@ -13,6 +11,7 @@ use super::components::*;
 use super::recording::TestbedRecording;
 use super::resources::{Physics, RecordingSlot, StepClock, TraceSink};
 use super::{TestbedConfig, TestbedError, channels, systems};
+use crate::engine::{RunEnd, RunOptions};
 use crate::record::{Metadata, RecordingSummary};
 use crate::scenario::Scenario;
 use crate::spring::ShearSpring;
@@ -28,15 +27,6 @@ const MAX_RESERVED_SAMPLES: u64 = 1 << 22;
 /// Thickness of the ground slab in the scene, m.
 const GROUND_THICKNESS_M: f64 = 0.1;
 
-/// How a run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum RunEnd {
-    /// Every requested step ran.
-    Completed,
-    /// The stop flag was raised (Ctrl-C); the steps before it are complete.
-    Interrupted,
-}
-
 /// The frames machine as a bevy_ecs world holding the rapier sets as resources:
 /// ground, main frame and floating frame entities (rapier rigid bodies with the
 /// scenario's masses and box inertia), and force-generator entities — exciter,
@@ -48,6 +38,8 @@ pub struct Testbed {
     schedule: Schedule,
     dt_s: f64,
     config: TestbedConfig,
+    /// The scenario's `solver.duration_s`, what a run without a duration simulates.
+    duration_s: f64,
 }
 
 fn locked_axes(x_only: bool) -> LockedAxes {
@@ -232,6 +224,7 @@ impl Testbed {
             schedule,
             dt_s: dt,
             config: config.clone(),
+            duration_s: scenario.solver.duration_s,
         })
     }
 
@@ -318,26 +311,26 @@ impl Testbed {
         }
     }
 
-    /// Run `steps` steps, calling `progress(steps_done)` every `progress_every` steps,
-    /// and stop early (cleanly, between steps) when `stop` is raised.
-    pub fn run(
-        &mut self,
-        steps: u64,
-        stop: &AtomicBool,
-        progress_every: u64,
-        mut progress: impl FnMut(u64),
-    ) -> Result<RunEnd, TestbedError> {
+    /// Steps a run under `options` makes (its duration, or the scenario's).
+    pub fn steps_for(&self, options: &RunOptions) -> u64 {
+        steps_for(options.duration_or(self.duration_s), self.dt_s)
+    }
+
+    /// Run for the options' duration (the scenario's `solver.duration_s` when unset),
+    /// reporting progress to its observer, and stop early (cleanly, between steps)
+    /// when its stop flag is raised.
+    pub fn run(&mut self, options: &mut RunOptions) -> Result<RunEnd, TestbedError> {
+        let steps = self.steps_for(options);
         let sink = &mut *self.world.resource_mut::<TraceSink>();
         let samples = (steps / sink.every + 1).min(MAX_RESERVED_SAMPLES);
         sink.trace.reserve(samples as usize);
+        let mut lp = options.step_loop(steps, self.dt_s);
         for i in 0..steps {
-            if stop.load(Ordering::Relaxed) {
+            if lp.stopped() {
                 return Ok(RunEnd::Interrupted);
             }
             self.step()?;
-            if (i + 1) % progress_every.max(1) == 0 {
-                progress(i + 1);
-            }
+            lp.tick(i + 1);
         }
         Ok(RunEnd::Completed)
     }
@@ -353,13 +346,23 @@ impl Testbed {
     }
 }
 
-/// Run `scenario` headless for `duration_s` (its solver duration when `None`) and
-/// return its trace (at the scenario's `testbed.trace_samples_per_period`).
-pub fn simulate(scenario: &Scenario, duration_s: Option<f64>) -> Result<Trace, TestbedError> {
+/// A finished (or stopped) run of the frames testbed.
+#[derive(Debug, Clone)]
+pub struct TestbedRun {
+    /// The frames' trace (at the scenario's `testbed.trace_samples_per_period`).
+    pub trace: Trace,
+    /// Whether every step ran.
+    pub end: RunEnd,
+}
+
+/// Run `scenario`'s frames world headless under `options`.
+pub fn simulate(scenario: &Scenario, mut options: RunOptions) -> Result<TestbedRun, TestbedError> {
     let mut tb = Testbed::new(scenario)?;
-    let steps = steps_for(duration_s.unwrap_or(scenario.solver.duration_s), tb.dt_s());
-    tb.run(steps, &AtomicBool::new(false), u64::MAX, |_| {})?;
-    Ok(tb.take_trace())
+    let end = tb.run(&mut options)?;
+    Ok(TestbedRun {
+        trace: tb.take_trace(),
+        end,
+    })
 }
 
 /// Number of steps of `dt_s` that cover `duration_s` (rounded to the nearest step).

@@ -1,6 +1,7 @@
 //! Contract: running at the calibrated eccentricity gives the target x2 within 0.1 %,
 //! in both amplitude conventions.
 
+use flipflow::engine::RunOptions;
 use flipflow::lumped::calibrate::calibrate_eccentricity;
 use flipflow::lumped::simulate;
 use flipflow::scenario::{AmplitudeConvention, Scenario};
@@ -16,7 +17,11 @@ fn calibration_round_trip() {
         s.machine.exciter.eccentricity_m = 5e-3;
         let c = calibrate_eccentricity(&s, target).unwrap();
         s.machine.exciter.eccentricity_m = c.eccentricity_m;
-        let x2 = simulate(&s).unwrap().steady.x2.steady_mean;
+        let x2 = simulate(&s, RunOptions::default())
+            .unwrap()
+            .steady
+            .x2
+            .steady_mean;
         assert!(
             (x2 - target).abs() / target < 1e-3,
             "{conv:?}: {x2:e} vs {target:e}"

@@ -2,6 +2,7 @@
 //! derivative gives a viscoelastic force within 1e-3 (relative to its peak) of the
 //! full Grünwald–Letnikov reference.
 
+use flipflow::engine::RunOptions;
 use flipflow::lumped::simulate;
 use flipflow::scenario::{FractionalMethod, Scenario};
 
@@ -10,8 +11,8 @@ fn fast_fractional_force_matches_full_grunwald_letnikov() {
     let fast = Scenario::default();
     let mut reference = fast.clone();
     reference.machine.shear_springs.viscous.method = FractionalMethod::GrunwaldLetnikov;
-    let a = simulate(&fast).unwrap();
-    let b = simulate(&reference).unwrap();
+    let a = simulate(&fast, RunOptions::default()).unwrap();
+    let b = simulate(&reference, RunOptions::default()).unwrap();
     let fa = a.trace.channel("rss_viscous_force_n").unwrap();
     let fb = b.trace.channel("rss_viscous_force_n").unwrap();
     assert_eq!(fa.len(), fb.len());

@@ -2,6 +2,7 @@
 //! linear 2-DOF system, and the steady amplitudes of the Newmark solution equal the
 //! closed-form frequency response X = (K − ω²M + iωC)⁻¹ F within 0.1 %.
 
+use flipflow::engine::RunOptions;
 use flipflow::lumped::simulate;
 use flipflow::scenario::{Scenario, X0Policy};
 use flipflow::spring::polynomial;
@@ -60,7 +61,7 @@ fn linear_system_matches_closed_form_frequency_response() {
         let s = linear_scenario(omega);
         let k_e = polynomial::stiffness_n_per_m(&s.machine.shear_springs.elastic_poly, 9.58e-3);
         let (amp, lag) = closed_form(&s, k_e);
-        let run = simulate(&s).unwrap();
+        let run = simulate(&s, RunOptions::default()).unwrap();
         let st = &run.steady;
         assert!(st.window.settled, "ω = {omega}: not settled");
         for (name, got, want) in [

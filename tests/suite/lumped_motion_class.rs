@@ -5,6 +5,7 @@
 //! amplitude is constant to 1e-5.)
 
 use flipflow::analysis::MotionClass;
+use flipflow::engine::RunOptions;
 use flipflow::lumped::simulate;
 use flipflow::scenario::{AmplitudeConvention, Scenario};
 
@@ -16,7 +17,7 @@ fn settled_orbit_with_early_phase_drift_is_period_one() {
     s.machine.shear_springs.stiffness_scale = 1.05;
     s.machine.main_frame.mass_kg *= 1.05;
     s.machine.floating_frame.mass_kg *= 1.15;
-    let run = simulate(&s).unwrap();
+    let run = simulate(&s, RunOptions::default()).unwrap();
     assert!(run.steady.window.settled);
     assert_eq!(run.steady.motion.class, MotionClass::Periodic(1));
     assert_eq!(run.steady.motion.complexity, 1);

@@ -10,6 +10,7 @@
 //! - particles finer than the aperture pass, coarser ones never do.
 
 use crate::common;
+use flipflow::engine::RunOptions;
 
 use flipflow::machine::{self, DeckState};
 use flipflow::material::model::Mode;
@@ -102,11 +103,13 @@ fn a_bare_panel_moves_the_frames_like_its_lumped_stiffness() {
         let mut s = base.clone();
         s.testbed.dt_s = Some(dt);
         s.testbed.deck_solver_substeps = Some(substeps);
-        let (trace, _deck, _screening) = machine::simulate(&s, None, |_, _| {}).unwrap();
+        let trace = machine::simulate(&s, RunOptions::default()).unwrap().trace;
         let mut lumped = s.clone();
         lumped.machine.panel.stiffness_n_per_m = copies * k_one;
         lumped.machine.panel.damping_n_s_per_m = 0.0;
-        let lumped_trace = flipflow::lumped::simulate(&lumped).unwrap().trace;
+        let lumped_trace = flipflow::lumped::simulate(&lumped, RunOptions::default())
+            .unwrap()
+            .trace;
         let c = testbed::compare_traces(&lumped, &lumped_trace, &trace).unwrap();
         // The frames alone differ from the lumped model by 0.3–0.4 % at dt 2e-4 (the
         // explicit first-order update, tests/suite/testbed_compare.rs), twice that at 4e-4;
@@ -138,10 +141,14 @@ fn a_bare_panel_moves_the_frames_like_its_lumped_stiffness() {
     let mut lumped = base.clone();
     lumped.machine.panel.stiffness_n_per_m = copies * k_one;
     lumped.machine.panel.damping_n_s_per_m = 0.0;
-    let lumped_trace = flipflow::lumped::simulate(&lumped).unwrap().trace;
+    let lumped_trace = flipflow::lumped::simulate(&lumped, RunOptions::default())
+        .unwrap()
+        .trace;
     let mut bare = base.clone();
     bare.machine.panel.enabled = false;
-    let bare_trace = flipflow::lumped::simulate(&bare).unwrap().trace;
+    let bare_trace = flipflow::lumped::simulate(&bare, RunOptions::default())
+        .unwrap()
+        .trace;
     let without = testbed::compare_traces(&lumped, &lumped_trace, &bare_trace).unwrap();
     assert!(
         without.x2.amplitude_diff_pct() > 50.0,
@@ -153,9 +160,9 @@ fn a_bare_panel_moves_the_frames_like_its_lumped_stiffness() {
 #[test]
 fn the_loaded_machine_is_deterministic() {
     let s = loaded(60);
-    let run = || machine::simulate(&s, Some(0.08), |_, _| {}).unwrap();
-    let (a, da, _) = run();
-    let (b, db, _) = run();
+    let run = || machine::simulate(&s, RunOptions::for_duration(0.08)).unwrap();
+    let (a, b) = (run(), run());
+    let (a, da, b, db) = (a.trace, a.deck_trace, b.trace, b.deck_trace);
     assert!(a.len() > 300);
     common::assert_bit_equal(&a, &b, "frames");
     common::assert_bit_equal(&da, &db, "deck");
@@ -178,7 +185,8 @@ fn fine_particles_pass_the_panel_and_coarse_ones_never_do() {
             fraction: 1.0,
         },
     ];
-    let (_, deck, sc) = machine::simulate(&s, Some(0.6), |_, _| {}).unwrap();
+    let run = machine::simulate(&s, RunOptions::for_duration(0.6)).unwrap();
+    let (deck, sc) = (run.deck_trace, run.screening);
     assert_eq!(sc.classes[0].total, 80);
     assert!(
         sc.classes[0].passed >= 8,

@@ -2,6 +2,7 @@
 //! from `flipflow lumped` runs of the same cases (library and command line), and the
 //! §4.1 "all three" case of `flipflow paper`.
 
+use flipflow::engine::RunOptions;
 use std::path::Path;
 use std::process::Command;
 
@@ -24,9 +25,12 @@ fn baseline_gamma_equals_lumped_runs_of_the_same_cases() {
 
     // The same two runs as `flipflow lumped worlds/baseline.ron [--set …]` makes.
     let world = Path::new("worlds/baseline.ron");
-    let nominal = lumped::simulate(&Scenario::load(world).unwrap()).unwrap();
-    let changed =
-        lumped::simulate(&Scenario::load_with(world, design.changed_overrides()).unwrap()).unwrap();
+    let nominal = lumped::simulate(&Scenario::load(world).unwrap(), RunOptions::default()).unwrap();
+    let changed = lumped::simulate(
+        &Scenario::load_with(world, design.changed_overrides()).unwrap(),
+        RunOptions::default(),
+    )
+    .unwrap();
     let from_lumped = gamma_pct(nominal.steady.x2.steady_mean, changed.steady.x2.steady_mean);
     assert!(from_optimize > 0.0);
     assert!(

@@ -2,6 +2,7 @@
 //! last written step and the process exits cleanly (status 130, no temp file left).
 //! The test sends the signal to a real `flipflow` process.
 
+use flipflow::engine::RunOptions;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
@@ -86,7 +87,9 @@ fn sigint_leaves_a_complete_recording() {
     let every = s.testbed.decimation(s.testbed.numeric_rate_hz, dt);
     let last_ns = samples.last().unwrap().0;
     let steps = (last_ns as f64 * 1e-9 / dt).round() as u64 + 1;
-    let reference = testbed::simulate(&s, Some(steps as f64 * dt)).unwrap();
+    let reference = testbed::simulate(&s, RunOptions::for_duration(steps as f64 * dt))
+        .unwrap()
+        .trace;
     for (k, (t_ns, values)) in samples.iter().enumerate() {
         let i = k * every as usize;
         assert_eq!(

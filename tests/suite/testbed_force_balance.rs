@@ -5,6 +5,7 @@
 //!   both frames:     m1·Δv1 + m2·Δv_f = dt·(F_exciter − F_support)
 //! (the internal spring forces cancel only if they are equal and opposite).
 
+use flipflow::engine::RunOptions;
 use flipflow::scenario::Scenario;
 use flipflow::testbed;
 
@@ -13,7 +14,9 @@ fn momentum_changes_by_the_external_impulse_only() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/frames.ron");
     let mut s = Scenario::load(std::path::Path::new(path)).unwrap();
     s.testbed.trace_samples_per_period = s.testbed.steps_per_period; // every step
-    let tr = testbed::simulate(&s, Some(0.5)).unwrap();
+    let tr = testbed::simulate(&s, RunOptions::for_duration(0.5))
+        .unwrap()
+        .trace;
     let (m1, m2) = (
         s.machine.main_frame.mass_kg,
         s.machine.floating_frame.mass_kg,

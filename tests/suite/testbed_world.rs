@@ -3,6 +3,7 @@
 //! bitwise determinism.
 
 use crate::common;
+use flipflow::engine::RunOptions;
 
 use flipflow::analysis::cycles::harmonic;
 use flipflow::scenario::{Scenario, X0Policy};
@@ -135,7 +136,9 @@ fn wrap_deg(d: f64) -> f64 {
 fn steady_fit(s: &Scenario, dt: Option<f64>) -> [(f64, f64); 2] {
     let mut s = s.clone();
     s.testbed.dt_s = dt;
-    let tr = testbed::simulate(&s, Some(4.0)).unwrap();
+    let tr = testbed::simulate(&s, RunOptions::for_duration(4.0))
+        .unwrap()
+        .trace;
     let w = s.machine.exciter.omega_rad_s;
     let period = s.period_s();
     // The last 20 whole periods.
@@ -191,8 +194,12 @@ fn error_against_closed_form_shrinks_with_dt() {
 #[test]
 fn same_scenario_twice_gives_bitwise_identical_traces() {
     let s = frames();
-    let a = testbed::simulate(&s, Some(0.5)).unwrap();
-    let b = testbed::simulate(&s, Some(0.5)).unwrap();
+    let a = testbed::simulate(&s, RunOptions::for_duration(0.5))
+        .unwrap()
+        .trace;
+    let b = testbed::simulate(&s, RunOptions::for_duration(0.5))
+        .unwrap()
+        .trace;
     common::assert_bit_equal(&a, &b, "frames");
 }
 
