@@ -1,6 +1,12 @@
 //! The loaded machine (issue 6, item 4): the testbed's frames with a panel chain and
 //! its material group between them, coupled in a staggered way.
 //!
+//! Files: `state.rs` (the [`DeckState`] resource), `install.rs` (validation, the
+//! deck's world, the systems added to the testbed's schedule), `coupling.rs` (the
+//! staggered coupling's systems), `screening.rs` (passing and removal of particles),
+//! `recording.rs` (the deck's trace and topics), `scene.rs` (its 3D entities),
+//! `run.rs` ([`simulate`]).
+//!
 //! Owns the coupling of a [`PanelDeck`](crate::panel::deck::PanelDeck) to the frames
 //! of a [`Testbed`](crate::testbed::Testbed): the ECS resource [`DeckState`], the
 //! systems that move the clamps with the frames and feed the deck's forces back, the
@@ -52,10 +58,15 @@
 //! - DESIGN.md §2 (staggered frame–panel coupling).
 
 pub mod bench;
-mod deck;
+mod coupling;
+mod install;
+mod recording;
+mod run;
 mod scene;
+mod screening;
+mod state;
 
 pub use bench::bench_figures;
-pub use deck::{
-    DECK_CHANNELS, DeckState, MAX_DECK_DT_S, MachineRun, deck_substeps, install, simulate,
-};
+pub use install::{MAX_DECK_DT_S, deck_substeps, install};
+pub use run::{MachineRun, simulate};
+pub use state::{DECK_CHANNELS, DeckState};

@@ -34,8 +34,10 @@
 //!
 //! ## Schedule
 //! `clear_forces → exciters → kelvin_voigt_elements → shear_spring_banks →
-//! physics_step → sensors → record → advance_clock`, driven by an integer step clock
-//! (t = step·dt; there is no `FixedUpdate` without bevy_app).
+//! physics_step → sensors → record → advance_clock`, in the chained phases of
+//! [`StepSet`] (attached worlds, such as the loaded machine's deck, add their systems
+//! to a phase), driven by an integer step clock (t = step·dt; there is no
+//! `FixedUpdate` without bevy_app).
 //!
 //! ## References
 //! - Eq. 18 and Table 3 of the paper (`paper/vffs-coupling-paper.txt`).
@@ -59,4 +61,5 @@ pub use compare::{
 };
 pub use config::{DEFAULT_STEPS_PER_PERIOD, TestbedConfig};
 pub use error::TestbedError;
+pub use systems::StepSet;
 pub use world::{GRAVITY_M_S2, Testbed, TestbedRun, simulate, steps_for};

@@ -1,9 +1,17 @@
 //! The systems of the fixed step schedule, in order:
 //!
 //! ```text
-//! clear_forces → exciters → kelvin_voigt_elements → shear_spring_banks   (force generators)
-//!   → physics_step → sensors → record → advance_clock
+//! StepSet::Forces:   clear_forces → exciters → kelvin_voigt_elements → shear_spring_banks
+//! StepSet::Coupling: (worlds attached to the frames: the loaded machine's deck)
+//! StepSet::Physics:  physics_step
+//! StepSet::Sense:    sensors (and attached worlds' sensing)
+//! StepSet::Record:   record
+//! StepSet::RecordAttached: (attached worlds' recording)
+//! StepSet::Advance:  advance_clock
 //! ```
+//!
+//! The sets are chained; a module that attaches systems to the testbed (the loaded
+//! machine) puts them in a set instead of naming this module's functions.
 //!
 //! Force generators read each body's [`Kinematics`] at t_n and apply their forces
 //! explicitly with `add_force` (rapier then integrates them with symplectic Euler).
@@ -18,6 +26,25 @@ use super::channels;
 use super::components::*;
 use super::resources::{Physics, RecordingSlot, StepClock, TraceSink};
 use crate::spring::SpringForce;
+
+/// The phases of one step of the testbed's schedule, run in this order.
+#[derive(SystemSet, Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum StepSet {
+    /// Force generators on the frames at t_n.
+    Forces,
+    /// Attached worlds: their forces on the frames and their own step.
+    Coupling,
+    /// The frames' rapier step.
+    Physics,
+    /// Sensors read the state at t_{n+1}.
+    Sense,
+    /// The frames' trace sample and recording.
+    Record,
+    /// Attached worlds' trace and recording, after the frames'.
+    RecordAttached,
+    /// The step clock advances.
+    Advance,
+}
 
 /// Reset the user forces and torques of every body.
 pub fn clear_forces(mut phys: ResMut<Physics>, bodies: Query<&BodyLink>) {

@@ -206,19 +206,35 @@ impl Testbed {
 
         let mut schedule = Schedule::default();
         schedule.set_executor(SingleThreadedExecutor::new());
+        use systems::StepSet;
+        schedule.configure_sets(
+            (
+                StepSet::Forces,
+                StepSet::Coupling,
+                StepSet::Physics,
+                StepSet::Sense,
+                StepSet::Record,
+                StepSet::RecordAttached,
+                StepSet::Advance,
+            )
+                .chain(),
+        );
         schedule.add_systems(
             (
                 systems::clear_forces,
                 systems::exciters,
                 systems::kelvin_voigt_elements,
                 systems::shear_spring_banks,
-                systems::physics_step,
-                systems::sensors,
-                systems::record,
-                systems::advance_clock,
             )
-                .chain(),
+                .chain()
+                .in_set(StepSet::Forces),
         );
+        schedule.add_systems((
+            systems::physics_step.in_set(StepSet::Physics),
+            systems::sensors.in_set(StepSet::Sense),
+            systems::record.in_set(StepSet::Record),
+            systems::advance_clock.in_set(StepSet::Advance),
+        ));
         Ok(Self {
             world,
             schedule,

@@ -1,0 +1,109 @@
+//! The staggered coupling's systems (see the module docs of [`crate::machine`]): the
+//! deck's forces on the frames, the clamps and walls driven with the frames, the deck's
+//! world stepped, and the forces measured for the next step.
+
+use bevy_ecs::prelude::*;
+use rapier3d_f64::prelude::Vector;
+
+use super::state::{DeckElement, DeckState, contents_momentum_x};
+use crate::panel::End;
+use crate::testbed::TestbedError;
+use crate::testbed::components::{BodyLink, ElementForce, Kinematics};
+use crate::testbed::resources::{Physics, RecordingSlot, StepClock};
+
+fn apply_x(phys: &mut Physics, links: &Query<&BodyLink>, body: Entity, force_n: f64) {
+    if let Ok(link) = links.get(body) {
+        if let Some(rb) = phys.0.bodies.get_mut(link.0) {
+            rb.add_force(Vector::new(force_n, 0.0, 0.0), false);
+        }
+    }
+}
+
+/// Apply the deck's forces of the previous step to the frames (× copies).
+pub(super) fn deck_frame_forces(
+    deck: Res<DeckState>,
+    mut phys: ResMut<Physics>,
+    links: Query<&BodyLink>,
+    mut element: Query<&mut ElementForce, With<DeckElement>>,
+) {
+    let (main, floating) = deck.frames;
+    apply_x(&mut phys, &links, main, deck.copies * deck.force_main_n);
+    apply_x(
+        &mut phys,
+        &links,
+        floating,
+        deck.copies * deck.force_floating_n,
+    );
+    // The panel channel's sign: the force resisting x2 (+F on main, −F on floating).
+    for mut f in &mut element {
+        f.0 = -deck.copies * deck.force_floating_n;
+    }
+}
+
+/// Advance the deck's world by one step (from t_n to t_{n+1}, like the frames').
+pub(super) fn deck_step(mut deck: ResMut<DeckState>) {
+    let deck = &mut *deck;
+    match &deck.hooks {
+        Some(h) => deck.world.step_with_events(h, &()),
+        None => deck.world.step(),
+    }
+}
+
+/// Move clamps and walls with the frames, advance the panel's tension laws, and note
+/// the contents' momentum before the step.
+pub(super) fn deck_drive(
+    clock: Res<StepClock>,
+    mut deck: ResMut<DeckState>,
+    kin: Query<&Kinematics>,
+) {
+    let (Ok(main), Ok(floating)) = (kin.get(deck.frames.0), kin.get(deck.frames.1)) else {
+        return;
+    };
+    let dt = clock.dt_s;
+    let x_main = main.x_m + main.v_m_s * dt;
+    let x_float = floating.x_m + floating.v_m_s * dt;
+    let deck = &mut *deck;
+    let world = &mut deck.world;
+    deck.deck
+        .chain
+        .set_anchor_offset(world, End::A, Vector::X * x_main);
+    deck.deck
+        .chain
+        .set_anchor_offset(world, End::B, Vector::X * x_float);
+    deck.deck.set_walls_offset(world, Vector::X * x_main);
+    for s in &deck.deck.chain.segments {
+        let b = &mut world.bodies[*s];
+        b.reset_forces(false);
+        b.reset_torques(false);
+    }
+    deck.deck.chain.pre_step(world);
+    deck.momentum_before = contents_momentum_x(deck);
+}
+
+/// Measure the deck's forces on the frames after the step, and stop on a non-finite
+/// state.
+pub(super) fn deck_sense(
+    clock: Res<StepClock>,
+    mut deck: ResMut<DeckState>,
+    mut slot: NonSendMut<RecordingSlot>,
+) {
+    let deck = &mut *deck;
+    let dt = clock.dt_s;
+    let after = contents_momentum_x(deck);
+    let world = &mut deck.world;
+    let fa = deck.deck.chain.anchor_force_n(world, End::A).x;
+    let fb = deck.deck.chain.anchor_force_n(world, End::B).x;
+    deck.clamp_force_x_n = (fa, fb);
+    let content_force = (after - deck.momentum_before) / dt;
+    deck.force_floating_n = fb;
+    deck.force_main_n = -content_force - fb;
+    let t_next = clock.time_s() + dt;
+    if !(after.is_finite() && fa.is_finite() && fb.is_finite()) && slot.error.is_none() {
+        slot.error = Some(TestbedError::Diverged {
+            body: "panel deck".into(),
+            t_s: t_next,
+            step: clock.step + 1,
+        });
+        return;
+    }
+}
