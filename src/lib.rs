@@ -9,7 +9,9 @@
 
 pub mod analysis;
 pub mod bench;
+pub mod channels;
 pub mod cli;
+pub mod compare;
 pub mod dem;
 pub mod engine;
 pub mod lumped;

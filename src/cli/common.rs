@@ -5,6 +5,7 @@ use std::path::PathBuf;
 use anyhow::Context;
 use clap::Args;
 
+use crate::channels;
 use crate::scenario::Scenario;
 
 /// A scenario file plus `--set` overrides.
@@ -59,22 +60,24 @@ pub type Curve = Vec<(f64, f64)>;
 
 /// The steady part of a lumped run's x2 phase portrait, (x2 in mm, ẋ2 in m/s), and its
 /// Poincaré section (one point per excitation period).
-pub fn steady_phase_portrait(run: &crate::lumped::LumpedRun, s: &Scenario) -> (Curve, Curve) {
-    let x2 = run.trace.channel("x2_m").expect("x2 channel");
-    let v2 = run.trace.channel("v2_m_s").expect("v2 channel");
+pub fn steady_phase_portrait(run: &crate::lumped::LumpedRun) -> (Curve, Curve) {
+    let x2 = run.trace.channel(channels::X2).expect("x2 channel");
+    let v2 = run.trace.channel(channels::V2).expect("v2 channel");
     let start = run
         .trace
         .time_s
         .iter()
         .position(|&t| t >= run.steady.window.start_s)
         .unwrap_or(0);
-    let phase: Vec<(f64, f64)> = x2[start..]
+    let point = |i: usize| (x2[i] * 1e3, v2[i]);
+    let phase: Vec<(f64, f64)> = (start..x2.len()).map(point).collect();
+    // The section the motion class was judged on (analysis::steady).
+    let poincare = run
+        .steady
+        .poincare_samples
         .iter()
-        .zip(&v2[start..])
-        .map(|(x, v)| (x * 1e3, *v))
+        .map(|&i| point(i))
         .collect();
-    let per = (s.period_s() / s.dt_s()).round().max(1.0) as usize;
-    let poincare = phase.iter().step_by(per).copied().collect();
     (phase, poincare)
 }
 

@@ -6,7 +6,7 @@ use anyhow::{Context, bail};
 use clap::Args;
 
 use crate::cli::common::{ScenarioArgs, print_json};
-use crate::testbed::{self, SignalComparison};
+use crate::compare::{self, Comparison, SignalComparison};
 
 /// Arguments of `flipflow compare`.
 #[derive(Debug, Args)]
@@ -62,7 +62,7 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
             .unwrap_or_else(|| std::path::PathBuf::from("recordings").join(&scenario.name));
         compare_loaded(&scenario, args.json, &dir)?
     } else {
-        testbed::compare(&scenario)
+        compare::compare(&scenario)
             .with_context(|| format!("comparing engines on {}", scenario.origin()))?
     };
     if args.json {
@@ -113,7 +113,7 @@ fn compare_loaded(
     scenario: &crate::scenario::Scenario,
     quiet: bool,
     dir: &std::path::Path,
-) -> anyhow::Result<testbed::Comparison> {
+) -> anyhow::Result<Comparison> {
     let pb = if quiet {
         indicatif::ProgressBar::hidden()
     } else {
@@ -147,7 +147,7 @@ fn compare_loaded(
     let lumped = crate::lumped::simulate(scenario, crate::engine::RunOptions::default())
         .with_context(|| format!("running the lumped model of {}", scenario.origin()))?
         .trace;
-    let c = testbed::compare_traces(scenario, &lumped, &trace)?;
+    let c = compare::compare_traces(scenario, &lumped, &trace)?;
     let files = write_loaded_outputs(dir, &trace, &lumped, &deck)
         .with_context(|| format!("writing the comparison's files to {}", dir.display()))?;
     if !quiet {

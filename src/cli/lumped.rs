@@ -61,7 +61,7 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
     let summary = Summary {
         scenario: &s.name,
         omega_rad_s: st.omega_rad_s,
-        f0_n: st.f0_n,
+        f0_n: s.machine.exciter.force_amplitude_n(),
         dt_s: s.dt_s(),
         amplitude_convention: format!("{:?}", s.analysis.amplitude),
         x1_mm: st.x1.steady_mean * 1e3,
@@ -159,7 +159,7 @@ fn write_outputs(
         (1000, 360),
     )?;
     files.push(png.display().to_string());
-    let (phase, poincare) = super::common::steady_phase_portrait(run, s);
+    let (phase, poincare) = super::common::steady_phase_portrait(run);
     let png = dir.join("phase_x2.png");
     save_png(
         &Chart::new(

@@ -338,7 +338,7 @@ fn write_outputs(
             &problem.with_spring(&p.elastic_poly),
             crate::engine::RunOptions::motion(),
         )?;
-        let (phase, poincare) = super::common::steady_phase_portrait(&run, s);
+        let (phase, poincare) = super::common::steady_phase_portrait(&run);
         portraits.push(
             Chart::new(
                 format!("{}: N = {}, {}", point_label(i), p.complexity, p.class),

@@ -29,6 +29,8 @@ pub struct PaperArgs {
 struct Reading {
     convention: AmplitudeConvention,
     eccentricity_m: f64,
+    /// Excitation force amplitude F0 = m·r·ω² at that eccentricity, N.
+    f0_n: f64,
     cases: PaperCases,
 }
 
@@ -54,6 +56,7 @@ pub fn run(args: PaperArgs) -> anyhow::Result<()> {
         readings.push(Reading {
             convention: conv,
             eccentricity_m: s.machine.exciter.eccentricity_m,
+            f0_n: s.machine.exciter.force_amplitude_n(),
             cases: paper_cases(&s)?,
         });
     }
@@ -68,7 +71,7 @@ pub fn run(args: PaperArgs) -> anyhow::Result<()> {
             base.machine.exciter.omega_rad_s,
             r.convention,
             r.eccentricity_m,
-            c.baseline.f0_n,
+            r.f0_n,
             if args.no_calibrate {
                 ""
             } else {

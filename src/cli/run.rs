@@ -13,6 +13,7 @@ use std::time::Instant;
 use anyhow::{Context, bail};
 use clap::Args;
 
+use crate::analysis::SteadySettings;
 use crate::cli::common::{ScenarioArgs, print_json};
 use crate::engine::{RunEnd, RunOptions};
 use crate::record::Metadata;
@@ -52,7 +53,7 @@ struct Summary {
     wall_s: f64,
     real_time_factor: f64,
     steps_per_s: f64,
-    steady: Option<testbed::SteadyAmplitudes>,
+    steady: Option<crate::analysis::SteadyState>,
     recording: Option<PathBuf>,
     recorded_messages: Option<u64>,
     /// With a panel chain: particles screened per class, undersize recovery.
@@ -128,9 +129,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let particles_on_deck = deck.map(|d| d.on_deck());
     let particles_lost = deck.map(|d| d.lost);
     let trace = tb.take_trace();
-    let steady = testbed::steady_amplitudes(&scenario, &trace)
+    let steady = crate::analysis::steady_state(&SteadySettings::of(&scenario), &trace)
         .ok()
-        .filter(|s| s.steady_cycles > 0);
+        .filter(|s| s.window.cycles > 0);
     let summary = Summary {
         scenario: scenario.name.clone(),
         completed: end == RunEnd::Completed,
@@ -174,18 +175,18 @@ fn print_summary(s: &Summary) {
     );
     match &s.steady {
         Some(a) => {
-            let note = if a.settled {
+            let note = if a.window.settled {
                 ""
             } else {
                 " (not settled: last half of the run)"
             };
             println!(
                 "steady state over {} periods{note}: x1 = {:.4} mm (phase {:.2}°), x2 = {:.4} mm (phase {:.2}°)",
-                a.steady_cycles,
-                a.x1_amplitude_m * 1e3,
-                a.x1_phase_deg,
-                a.x2_amplitude_m * 1e3,
-                a.x2_phase_deg
+                a.window.cycles,
+                a.x1.steady_mean * 1e3,
+                a.x1.phase_lag_deg,
+                a.x2.steady_mean * 1e3,
+                a.x2.phase_lag_deg
             );
         }
         None => println!("steady state: too few excitation periods to measure amplitudes"),

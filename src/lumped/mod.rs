@@ -13,7 +13,7 @@ pub mod sweep;
 pub use cases::{PaperCase, PaperCases, paper_cases};
 pub use model::{Forces, LumpedModel, State};
 
-use crate::analysis::{self, CycleAmplitudes, Motion, SteadyWindow};
+use crate::analysis;
 use crate::engine::{RunEnd, RunOptions};
 use crate::scenario::Scenario;
 use crate::spring::SpringError;
@@ -57,22 +57,7 @@ pub enum LumpedError {
 
 pub use crate::engine::Detail;
 
-/// Steady-state results of a run.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct SteadyState {
-    /// The steady window (from the x2 per-cycle amplitudes).
-    pub window: SteadyWindow,
-    /// x1 amplitudes, m.
-    pub x1: CycleAmplitudes,
-    /// x2 amplitudes, m.
-    pub x2: CycleAmplitudes,
-    /// Motion class and complexity of x2.
-    pub motion: Motion,
-    /// Excitation force amplitude F0, N.
-    pub f0_n: f64,
-    /// Excitation frequency, rad/s.
-    pub omega_rad_s: f64,
-}
+pub use crate::analysis::SteadyState;
 
 /// A finished lumped run.
 #[derive(Debug, Clone)]
@@ -85,21 +70,6 @@ pub struct LumpedRun {
     pub end: RunEnd,
 }
 
-/// Trace channel names and units, in order, for [`Detail::Full`].
-pub const FULL_CHANNELS: [(&str, &str); 11] = [
-    ("x1_m", "m"),
-    ("x2_m", "m"),
-    ("v1_m_s", "m/s"),
-    ("v2_m_s", "m/s"),
-    ("exciter_force_n", "N"),
-    ("rss_elastic_force_n", "N"),
-    ("rss_friction_force_n", "N"),
-    ("rss_viscous_force_n", "N"),
-    ("panel_force_n", "N"),
-    ("support_force_n", "N"),
-    ("rss_x0_m", "m"),
-];
-
 /// Simulate a validated scenario under `options` (duration, stop flag, observer, trace
 /// detail).
 pub fn simulate(s: &Scenario, mut options: RunOptions) -> Result<LumpedRun, LumpedError> {
@@ -108,8 +78,8 @@ pub fn simulate(s: &Scenario, mut options: RunOptions) -> Result<LumpedRun, Lump
     let dt = model.dt_s();
     let n_steps = (options.duration_or(s.solver.duration_s) / dt).round() as u64;
     let channels: &[(&str, &str)] = match detail {
-        Detail::Full => &FULL_CHANNELS,
-        Detail::Motion => &FULL_CHANNELS[..4],
+        Detail::Full => &crate::channels::ALL,
+        Detail::Motion => crate::channels::MOTION,
     };
     let mut trace = Trace::new(channels);
     trace.reserve(n_steps as usize + 1);
@@ -143,54 +113,13 @@ pub fn simulate(s: &Scenario, mut options: RunOptions) -> Result<LumpedRun, Lump
         record(&model, &mut trace);
         lp.tick(i + 1);
     }
-    let steady = analyse(s, &trace, dt);
+    let steady = analyse(s, &trace);
     Ok(LumpedRun { trace, steady, end })
 }
 
-/// Steady-state reduction of a trace with channels `x1_m`, `x2_m`, `v2_m_s`.
-pub fn analyse(s: &Scenario, trace: &Trace, dt_s: f64) -> SteadyState {
-    let period = s.period_s();
-    let omega = s.machine.exciter.omega_rad_s;
-    let conv = s.analysis.amplitude;
-    let x1 = trace.channel("x1_m").expect("x1 channel");
-    let x2 = trace.channel("x2_m").expect("x2 channel");
-    let v2 = trace.channel("v2_m_s").expect("v2 channel");
-    let bounds = analysis::cycles::cycle_bounds(&trace.time_s, period);
-    let per2 = analysis::cycles::per_cycle(x2, &bounds, conv);
-    let window = analysis::cycles::steady_window(
-        &per2,
-        s.analysis.settle_tolerance,
-        s.analysis.min_steady_cycles as usize,
-        period,
-    );
-    let a1 = analysis::cycles::amplitudes(&trace.time_s, x1, &bounds, &window, omega, conv);
-    let a2 = analysis::cycles::amplitudes(&trace.time_s, x2, &bounds, &window, omega, conv);
-    // Poincaré samples from the later half of the steady window: the settle criterion
-    // bounds the amplitude drift, not the phase drift, which is largest early on.
-    let poincare_from = window.first_cycle + window.cycles / 2;
-    let starts: Vec<usize> = bounds[poincare_from.min(bounds.len())..]
-        .iter()
-        .map(|b| b.0)
-        .collect();
-    let samples = match (bounds.get(window.first_cycle), bounds.last()) {
-        (Some(a), Some(b)) => a.0..b.1,
-        _ => 0..0,
-    };
-    let motion = analysis::complexity::classify(
-        x2,
-        v2,
-        &starts,
-        samples,
-        omega,
-        dt_s,
-        a2.steady_mean / conv.factor(),
-    );
-    SteadyState {
-        window,
-        x1: a1,
-        x2: a2,
-        motion,
-        f0_n: s.machine.exciter.force_amplitude_n(),
-        omega_rad_s: omega,
-    }
+/// Steady-state reduction of a lumped trace by the scenario's analysis settings
+/// ([`analysis::steady_state`]).
+pub fn analyse(s: &Scenario, trace: &Trace) -> SteadyState {
+    analysis::steady_state(&analysis::SteadySettings::of(s), trace)
+        .expect("a lumped trace has the motion channels")
 }

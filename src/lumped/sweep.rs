@@ -60,7 +60,7 @@ pub fn sweep(
             let st = run.steady;
             Ok(SweepPoint {
                 omega_rad_s: w,
-                f0_n: st.f0_n,
+                f0_n: s.machine.exciter.force_amplitude_n(),
                 x1_m: st.x1.steady_mean,
                 x2_m: st.x2.steady_mean,
                 x1_phase_deg: st.x1.phase_lag_deg,

@@ -124,7 +124,7 @@ impl AmplitudeConvention {
 }
 
 /// Steady-state detection and amplitude settings.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Analysis {
     /// Amplitude convention.

@@ -44,8 +44,7 @@
 //! - Rapier user guide: <https://rapier.rs/docs/>
 
 pub mod bench;
-pub mod channels;
-pub mod compare;
+pub use crate::channels;
 pub mod components;
 mod config;
 mod error;
@@ -56,9 +55,6 @@ mod world;
 
 pub use crate::engine::RunEnd;
 pub use bench::bench_figures;
-pub use compare::{
-    Comparison, SignalComparison, SteadyAmplitudes, compare, compare_traces, steady_amplitudes,
-};
 pub use config::{DEFAULT_STEPS_PER_PERIOD, TestbedConfig};
 pub use error::TestbedError;
 pub use systems::StepSet;

@@ -10,7 +10,8 @@ use rapier3d_f64::prelude::{
 use super::components::*;
 use super::recording::TestbedRecording;
 use super::resources::{Physics, RecordingSlot, StepClock, TraceSink};
-use super::{TestbedConfig, TestbedError, channels, systems};
+use super::{TestbedConfig, TestbedError, systems};
+use crate::channels;
 use crate::engine::{RunEnd, RunOptions};
 use crate::record::{Metadata, RecordingSummary};
 use crate::scenario::Scenario;

@@ -15,7 +15,7 @@ use flipflow::engine::RunOptions;
 use flipflow::machine::{self, DeckState};
 use flipflow::material::model::Mode;
 use flipflow::scenario::Scenario;
-use flipflow::testbed::{self, Testbed};
+use flipflow::testbed::Testbed;
 
 fn loaded(particles: usize) -> Scenario {
     let mut s = Scenario {
@@ -110,7 +110,7 @@ fn a_bare_panel_moves_the_frames_like_its_lumped_stiffness() {
         let lumped_trace = flipflow::lumped::simulate(&lumped, RunOptions::default())
             .unwrap()
             .trace;
-        let c = testbed::compare_traces(&lumped, &lumped_trace, &trace).unwrap();
+        let c = flipflow::compare::compare_traces(&lumped, &lumped_trace, &trace).unwrap();
         // The frames alone differ from the lumped model by 0.3–0.4 % at dt 2e-4 (the
         // explicit first-order update, tests/suite/testbed_compare.rs), twice that at 4e-4;
         // the Ogden law is linear to 1 % over the ±0.7 % strain of the stroke.
@@ -149,7 +149,7 @@ fn a_bare_panel_moves_the_frames_like_its_lumped_stiffness() {
     let bare_trace = flipflow::lumped::simulate(&bare, RunOptions::default())
         .unwrap()
         .trace;
-    let without = testbed::compare_traces(&lumped, &lumped_trace, &bare_trace).unwrap();
+    let without = flipflow::compare::compare_traces(&lumped, &lumped_trace, &bare_trace).unwrap();
     assert!(
         without.x2.amplitude_diff_pct() > 50.0,
         "10 panels change x2: {:+.1} %",

@@ -3,7 +3,6 @@
 //! phases within 2°. Both engines run the same scenario and the same `spring` code.
 
 use flipflow::scenario::Scenario;
-use flipflow::testbed;
 
 /// The acceptance tolerances of the issue.
 const TOLERANCE_PCT: f64 = 1.0;
@@ -20,7 +19,7 @@ fn frames_at(omega: f64) -> Scenario {
 
 fn check(omega: f64) {
     let s = frames_at(omega);
-    let c = testbed::compare(&s).unwrap();
+    let c = flipflow::compare::compare(&s).unwrap();
     eprintln!("{c:#?}");
     assert!(c.steady_cycles >= 8, "too few steady cycles: {c:?}");
     for (name, sig) in [("x1", c.x1), ("x2", c.x2)] {

@@ -1,13 +1,16 @@
 //! The lumped model against the testbed on one scenario: steady-state amplitudes and
 //! phases of x1 and x2 from both traces, over the same excitation periods.
+//!
+//! This module sits above both engines (it runs each through its
+//! [`simulate`](crate::lumped::simulate)); neither engine knows the other.
 
-use crate::analysis::SteadyWindow;
-use crate::analysis::cycles::{amplitudes, cycle_bounds, per_cycle, steady_window};
+use crate::analysis::cycles::{amplitudes, cycle_bounds};
+use crate::analysis::{SteadySettings, SteadyWindow, steady};
+use crate::channels;
 use crate::engine::RunOptions;
 use crate::scenario::Scenario;
+use crate::testbed::TestbedError;
 use crate::trace::Trace;
-
-use super::{TestbedError, channels};
 
 /// One signal (x1 or x2) in both engines.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
@@ -81,23 +84,22 @@ pub fn compare_traces(
     lumped: &Trace,
     testbed: &Trace,
 ) -> Result<Comparison, TestbedError> {
-    let a = &scenario.analysis;
-    let omega = scenario.machine.exciter.omega_rad_s;
-    let period = scenario.period_s();
+    let settings = SteadySettings::of(scenario);
+    let a = &settings.analysis;
+    let omega = settings.omega_rad_s;
+    let period = settings.period_s();
+    let missing = |e: steady::MissingChannel| TestbedError::Invalid {
+        file: "<trace>".into(),
+        field: e.0,
+        value: String::new(),
+        reason: "the trace has no such channel".into(),
+    };
     let bl = cycle_bounds(&lumped.time_s, period);
     let bt = cycle_bounds(&testbed.time_s, period);
     let n = bl.len().min(bt.len());
     let (bl, bt) = (&bl[..n], &bt[..n]);
-    let window = |tr: &Trace, b: &[(usize, usize)]| -> Result<SteadyWindow, TestbedError> {
-        let per = per_cycle(channel(tr, channels::X2)?, b, a.amplitude);
-        Ok(steady_window(
-            &per,
-            a.settle_tolerance,
-            a.min_steady_cycles as usize,
-            period,
-        ))
-    };
-    let (wl, wt) = (window(lumped, bl)?, window(testbed, bt)?);
+    let wl = steady::window_over(&settings, lumped, bl).map_err(missing)?;
+    let wt = steady::window_over(&settings, testbed, bt).map_err(missing)?;
     let first = wl.first_cycle.max(wt.first_cycle).min(n.saturating_sub(1));
     let common = SteadyWindow {
         first_cycle: first,
@@ -141,57 +143,11 @@ pub fn compare_traces(
 
 /// Run the lumped model and the testbed on `scenario` and compare them.
 pub fn compare(scenario: &Scenario) -> Result<Comparison, TestbedError> {
-    let testbed = super::simulate(scenario, RunOptions::default())?.trace;
+    let testbed = crate::testbed::simulate(scenario, RunOptions::default())?.trace;
     let lumped = lumped_trace(scenario)?;
     compare_traces(scenario, &lumped, &testbed)
 }
 
 fn lumped_trace(scenario: &Scenario) -> Result<Trace, TestbedError> {
     Ok(crate::lumped::simulate(scenario, RunOptions::default())?.trace)
-}
-
-/// Steady-state amplitudes and phases of one trace (x1, x2).
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
-pub struct SteadyAmplitudes {
-    /// Steady mean per-cycle amplitude of x1, m (scenario convention).
-    pub x1_amplitude_m: f64,
-    /// Steady mean per-cycle amplitude of x2, m.
-    pub x2_amplitude_m: f64,
-    /// Phase lag of x1's fundamental against cos(ωt), degrees.
-    pub x1_phase_deg: f64,
-    /// Phase lag of x2's fundamental, degrees.
-    pub x2_phase_deg: f64,
-    /// Periods averaged.
-    pub steady_cycles: usize,
-    /// Whether the settle criterion was met (else the last half of the run is used).
-    pub settled: bool,
-}
-
-/// The steady state of a testbed (or lumped) trace by the scenario's analysis settings.
-pub fn steady_amplitudes(
-    scenario: &Scenario,
-    trace: &Trace,
-) -> Result<SteadyAmplitudes, TestbedError> {
-    let a = &scenario.analysis;
-    let omega = scenario.machine.exciter.omega_rad_s;
-    let period = scenario.period_s();
-    let bounds = cycle_bounds(&trace.time_s, period);
-    let x1 = channel(trace, channels::X1)?;
-    let x2 = channel(trace, channels::X2)?;
-    let w = steady_window(
-        &per_cycle(x2, &bounds, a.amplitude),
-        a.settle_tolerance,
-        a.min_steady_cycles as usize,
-        period,
-    );
-    let a1 = amplitudes(&trace.time_s, x1, &bounds, &w, omega, a.amplitude);
-    let a2 = amplitudes(&trace.time_s, x2, &bounds, &w, omega, a.amplitude);
-    Ok(SteadyAmplitudes {
-        x1_amplitude_m: a1.steady_mean,
-        x2_amplitude_m: a2.steady_mean,
-        x1_phase_deg: a1.phase_lag_deg,
-        x2_phase_deg: a2.phase_lag_deg,
-        steady_cycles: w.cycles,
-        settled: w.settled,
-    })
 }

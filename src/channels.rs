@@ -1,6 +1,8 @@
-//! Names and units of the testbed's trace channels (also the fields of the `/trace`
-//! topic in recordings). x1 and x2 follow Eq. 18: x1 the main frame's displacement,
-//! x2 the floating frame's displacement *relative to* the main frame.
+//! The machine's trace channels, listed once: names and units of the lumped model's and
+//! the testbed's traces (the same names, units and order in both), the columns of their
+//! CSV files and the fields of the `/trace` topic in recordings, which the Foxglove
+//! layouts in `assets/foxglove/` name. x1 and x2 follow Eq. 18: x1 the main frame's
+//! displacement, x2 the floating frame's displacement *relative to* the main frame.
 
 /// Main frame displacement x1, m.
 pub const X1: &str = "x1_m";
@@ -25,8 +27,9 @@ pub const PANEL_FORCE: &str = "panel_force_n";
 /// The loop amplitude x0 the shear-spring polynomials use, m.
 pub const RSS_X0: &str = "rss_x0_m";
 
-/// Every channel, in trace order, with its unit: the same names, units and order as
-/// the lumped model's full trace, so one Foxglove layout and one analysis serve both.
+/// Every channel, in trace order, with its unit: the lumped model's full trace and the
+/// testbed's trace both have exactly these, so one Foxglove layout and one analysis
+/// serve both.
 pub const ALL: [(&str, &str); 11] = [
     (X1, "m"),
     (X2, "m"),
@@ -40,3 +43,7 @@ pub const ALL: [(&str, &str); 11] = [
     (SUPPORT_FORCE, "N"),
     (RSS_X0, "m"),
 ];
+
+/// The motion channels (x1, x2 and their velocities): the first four of [`ALL`], what
+/// a run with [`Detail::Motion`](crate::engine::Detail::Motion) keeps.
+pub const MOTION: &[(&str, &str)] = ALL.split_at(4).0;
