@@ -104,19 +104,13 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
     )
     .with_context(|| format!("{origin}: building the identification rig"))?;
     pb.finish_and_clear();
-    let rec_n = args
-        .recommend_for
-        .unwrap_or_else(|| counts.iter().copied().max().unwrap_or(0));
-    let k_rec = id.stiffness_fit.eval(rec_n as f64);
-    let m_rec = m.unwrap_or_else(|| {
-        id.rows
-            .iter()
-            .find(|r| r.particles == rec_n)
-            .map(|r| r.connected_mass_kg)
-            .unwrap_or(id.panel_mass_kg)
-    });
-    let c_rec =
-        panel::fit::damping_coefficient(id.loss_factor_fit.eval(rec_n as f64), k_rec, m_rec);
+    let rec = id.recommend(args.recommend_for);
+    let (rec_n, k_rec, c_rec, m_rec) = (
+        rec.particles,
+        rec.stiffness_n_per_m,
+        rec.damping_n_s_per_m,
+        rec.mass_kg,
+    );
     let dir = out_dir(&args.out, &s);
     let files = write_outputs(&id, &dir)?;
     let summary = Summary {

@@ -11,7 +11,7 @@
 use rapier3d_f64::prelude::{ColliderBuilder, Pose, SharedShape, Vector};
 
 use super::DemError;
-use super::config::{PAPER_PANEL_SPAN_M, PAPER_PANEL_WIDTH_M};
+use crate::scenario::{PAPER_PANEL_SPAN_M, PAPER_PANEL_WIDTH_M};
 
 /// Panel thickness, m (§3.2: 150 × 328 × 4 mm).
 pub const PAPER_PANEL_THICKNESS_M: f64 = 4.0e-3;

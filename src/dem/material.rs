@@ -26,6 +26,7 @@ use rapier3d_f64::prelude::{
 use serde::{Deserialize, Serialize};
 
 use super::ParticlesConfig;
+pub use crate::scenario::PairwiseMode;
 
 /// What a collider is made of, for the pairwise contact coefficients.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
@@ -77,14 +78,12 @@ impl MaterialTag {
     }
 }
 
-/// How the pairwise coefficients are enforced.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
-pub enum PairwiseMode {
-    /// The Max combine rule when it reproduces the table exactly, hooks otherwise.
-    #[default]
-    Auto,
-    /// Always the contact-modification hook ([`PairwiseMaterials`]).
-    Hooks,
+impl ParticlesConfig {
+    /// The pairwise material table of these particles (the `particles` section's
+    /// friction pairs and restitution).
+    pub fn material_table(&self) -> MaterialTable {
+        MaterialTable::from_config(self)
+    }
 }
 
 /// Friction and restitution for every unordered pair of tags.

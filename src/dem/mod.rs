@@ -31,7 +31,6 @@
 mod aperture;
 mod bed;
 pub mod bench;
-mod config;
 mod error;
 mod material;
 mod params;
@@ -40,18 +39,18 @@ mod screening;
 mod spawn;
 mod tray;
 
+pub use crate::scenario::{
+    DEFAULT_RESTITUTION, FrictionPairs, PAPER_APERTURE_SHORT_M, PAPER_DENSITY_KG_M3,
+    PAPER_FRICTION_PARTICLE_BAFFLE, PAPER_FRICTION_PARTICLE_PANEL,
+    PAPER_FRICTION_PARTICLE_PARTICLE, PAPER_PANEL_SPAN_M, PAPER_PANEL_WIDTH_M,
+    PAPER_PARTICLE_COUNT, PAPER_RADII_M, ParticlesConfig, SizeClass, SpawnRegion,
+};
 pub use aperture::{
     AperturePlate, DEFAULT_PITCH_Z_M, DEFAULT_SEGMENTS, PAPER_APERTURE_M, PAPER_PANEL_THICKNESS_M,
     aperture_plate, side_baffles,
 };
 pub use bed::ParticleBed;
 pub use bench::bench_figures;
-pub use config::{
-    DEFAULT_RESTITUTION, FrictionPairs, PAPER_APERTURE_SHORT_M, PAPER_DENSITY_KG_M3,
-    PAPER_FRICTION_PARTICLE_BAFFLE, PAPER_FRICTION_PARTICLE_PANEL,
-    PAPER_FRICTION_PARTICLE_PARTICLE, PAPER_PANEL_SPAN_M, PAPER_PANEL_WIDTH_M,
-    PAPER_PARTICLE_COUNT, PAPER_RADII_M, ParticlesConfig, SizeClass, SpawnRegion,
-};
 pub use error::DemError;
 pub use material::{MaterialTable, MaterialTag, PairwiseMaterials, PairwiseMode, TAG_COUNT};
 pub use params::{

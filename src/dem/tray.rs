@@ -10,11 +10,11 @@ use rapier3d_f64::prelude::{
 };
 
 use super::aperture::{AperturePlate, PAPER_PANEL_THICKNESS_M, side_baffles};
-use super::config::{PAPER_PANEL_SPAN_M, PAPER_PANEL_WIDTH_M, PAPER_PARTICLE_COUNT};
 use super::params::{DEFAULT_MAX_SPEED_M_S, particle_integration_parameters};
 use super::{
     DemError, MaterialTag, PairwiseMaterials, ParticleBed, ParticlesConfig, ScreeningCounter,
 };
+use crate::scenario::{PAPER_PANEL_SPAN_M, PAPER_PANEL_WIDTH_M, PAPER_PARTICLE_COUNT};
 
 /// Standard gravity, m/s², along −y.
 pub const GRAVITY_M_S2: f64 = 9.81;

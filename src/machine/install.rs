@@ -42,11 +42,8 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
         return Ok(());
     };
     let origin = scenario.origin();
-    let invalid = |field: &str, value: f64, reason: &str| TestbedError::Invalid {
-        file: origin.clone(),
-        field: field.into(),
-        value: format!("{value}"),
-        reason: reason.into(),
+    let invalid = |field: &str, value: f64, reason: &str| {
+        TestbedError::invalid(&origin, field, value, reason)
     };
     let dt = tb.dt_s();
     if dt > MAX_DECK_DT_S * (1.0 + 1e-9) {
@@ -79,7 +76,7 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
         float_pos.y + 0.5 * config.floating_frame_size_m[1] + DECK_CLEARANCE_M,
         float_pos.z,
     );
-    let stroke = stroke_allowance_m(scenario);
+    let stroke = panel.end_wall_stroke_m;
     let particles = &scenario.particles;
     let mut deck_world = PhysicsWorld {
         gravity: Vector::new(0.0, -crate::testbed::GRAVITY_M_S2, 0.0),
@@ -171,18 +168,6 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
     );
     schedule.add_systems(recording::deck_record.in_set(StepSet::RecordAttached));
     Ok(())
-}
-
-/// The relative stroke of clamp B the end walls leave room for: the identification
-/// rig's drive amplitude (`identify.amplitude_m`, 9.58 mm by default), so the loaded
-/// machine's bed has the geometry of the bed that was identified. A larger x2 is
-/// harmless: the panel slides under the end walls and never touches them.
-fn stroke_allowance_m(scenario: &Scenario) -> f64 {
-    scenario
-        .identify
-        .as_ref()
-        .map(|i| i.amplitude_m)
-        .unwrap_or_else(|| crate::panel::IdentifyConfig::default().amplitude_m)
 }
 
 #[cfg(test)]

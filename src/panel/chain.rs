@@ -42,9 +42,9 @@
 use rapier3d_f64::prelude::*;
 
 use super::axial::{AxialSolve, AxialStep};
-use super::config::PanelChainConfig;
 use super::tension::LinkLaw;
 use crate::dem::{AperturePlate, DemError, MaterialTable, MaterialTag, aperture_plate};
+use crate::scenario::PanelChainConfig;
 
 /// Collision group of panel segments (they touch particles only: never the walls, the
 /// other segments or the frames).

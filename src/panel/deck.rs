@@ -37,8 +37,8 @@
 use rapier3d_f64::prelude::*;
 
 use super::chain::{GROUP_PARTICLE, GROUP_WALL, PanelChain};
-use super::config::PanelChainConfig;
 use crate::dem::{DemError, MaterialTag, PairwiseMaterials, ParticleBed, ParticlesConfig};
+use crate::scenario::PanelChainConfig;
 
 /// Thickness of baffles and end walls, m.
 pub const WALL_THICKNESS_M: f64 = 0.005;

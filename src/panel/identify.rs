@@ -6,11 +6,11 @@
 
 use rayon::prelude::*;
 
-use super::config::{IdentifyConfig, PanelChainConfig};
 use super::fit::{PolyFit, damping_coefficient};
 use super::rig::{IdentificationRig, RigRun};
 use crate::analysis::hysteresis::HysteresisSummary;
 use crate::dem::{DemError, ParticlesConfig};
+use crate::scenario::{IdentifyConfig, PanelChainConfig};
 
 /// Which end force the loops (and so Eq. 10's K and Eq. 12's D) use.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
@@ -135,6 +135,44 @@ pub struct Identification {
     /// The first replicate's run of each count (traces for the loop plots).
     #[serde(skip)]
     pub runs: Vec<RigRun>,
+}
+
+/// The lumped panel element recommended for one particle count: k_ez(n) from the
+/// stiffness fit (Eq. 14) and c_dz = 2 D(n) √(k_ez m) (Eq. 16).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct Recommendation {
+    /// The particle count, n.
+    pub particles: usize,
+    /// k_ez(n), N/m.
+    pub stiffness_n_per_m: f64,
+    /// c_dz(n), N·s/m.
+    pub damping_n_s_per_m: f64,
+    /// The mass m of Eq. 16 used, kg.
+    pub mass_kg: f64,
+}
+
+impl Identification {
+    /// The element for `particles` (default: the largest count identified), with the
+    /// identification's connected mass, else the mass of that count's row, else the
+    /// panel's.
+    pub fn recommend(&self, particles: Option<usize>) -> Recommendation {
+        let n =
+            particles.unwrap_or_else(|| self.rows.iter().map(|r| r.particles).max().unwrap_or(0));
+        let k = self.stiffness_fit.eval(n as f64);
+        let m = self.connected_mass_kg.unwrap_or_else(|| {
+            self.rows
+                .iter()
+                .find(|r| r.particles == n)
+                .map(|r| r.connected_mass_kg)
+                .unwrap_or(self.panel_mass_kg)
+        });
+        Recommendation {
+            particles: n,
+            stiffness_n_per_m: k,
+            damping_n_s_per_m: damping_coefficient(self.loss_factor_fit.eval(n as f64), k, m),
+            mass_kg: m,
+        }
+    }
 }
 
 /// Run the rig `cfg.replicates` times for each count in `counts` (overriding

@@ -19,7 +19,6 @@
 
 pub mod axial;
 pub mod chain;
-pub mod config;
 pub mod deck;
 pub mod estimate;
 pub mod fit;
@@ -27,11 +26,11 @@ pub mod identify;
 pub mod rig;
 pub mod tension;
 
+pub use crate::scenario::{IdentifyConfig, POLYURETHANE_DENSITY_KG_M3, PanelChainConfig};
 pub use chain::{End, PanelChain};
-pub use config::{IdentifyConfig, PanelChainConfig};
 pub use deck::PanelDeck;
 pub use fit::PolyFit;
-pub use identify::{EndForce, Identification, IdentifyRow, LoopFigures, identify};
+pub use identify::{EndForce, Identification, IdentifyRow, LoopFigures, Recommendation, identify};
 pub use rig::{IdentificationRig, RigRun};
 pub use tension::LinkLaw;
 

@@ -27,13 +27,13 @@ use std::time::Instant;
 use rapier3d_f64::prelude::*;
 
 use super::chain::End;
-use super::config::{IdentifyConfig, PanelChainConfig};
 use super::deck::PanelDeck;
 use crate::analysis::hysteresis::{self, HysteresisSummary};
 use crate::dem::{
     DEFAULT_MAX_SPEED_M_S, DemError, PAPER_RADII_M, PairwiseMaterials, ParticlesConfig,
     particle_integration_parameters,
 };
+use crate::scenario::{IdentifyConfig, PanelChainConfig};
 use crate::trace::Trace;
 
 /// Standard gravity, m/s² (along −y).

@@ -12,16 +12,27 @@
 mod error;
 mod machine;
 mod overrides;
+mod panel;
+mod particles;
 mod ron_text;
 mod solver;
+mod testbed;
 
 pub use error::ScenarioError;
 pub use machine::{
     Exciter, FractionalMethod, Frame, Friction, Machine, Panel, ShearSprings, Support, Viscous,
     X0Policy,
 };
+pub use panel::{IdentifyConfig, POLYURETHANE_DENSITY_KG_M3, PanelChainConfig};
+pub use particles::{
+    DEFAULT_RESTITUTION, FrictionPairs, PAPER_APERTURE_SHORT_M, PAPER_DENSITY_KG_M3,
+    PAPER_FRICTION_PARTICLE_BAFFLE, PAPER_FRICTION_PARTICLE_PANEL,
+    PAPER_FRICTION_PARTICLE_PARTICLE, PAPER_PANEL_SPAN_M, PAPER_PANEL_WIDTH_M,
+    PAPER_PARTICLE_COUNT, PAPER_RADII_M, PairwiseMode, ParticlesConfig, SizeClass, SpawnRegion,
+};
 pub use ron_text::{RonSyntax, parse_ron};
 pub use solver::{AmplitudeConvention, Analysis, Solver};
+pub use testbed::{DEFAULT_STEPS_PER_PERIOD, TestbedConfig};
 
 use std::path::{Path, PathBuf};
 
@@ -48,16 +59,16 @@ pub struct Scenario {
     pub analysis: Analysis,
     /// Settings of the rapier testbed (`flipflow run`, `flipflow compare`).
     #[serde(default)]
-    pub testbed: crate::testbed::TestbedConfig,
+    pub testbed: TestbedConfig,
     /// The material group (DEM particles); `count` 0 (the default) means none.
     #[serde(default)]
-    pub particles: crate::dem::ParticlesConfig,
+    pub particles: ParticlesConfig,
     /// The flexible panel as a segment chain (`crate::panel`), if the world has one.
     #[serde(default)]
-    pub panel_chain: Option<crate::panel::PanelChainConfig>,
+    pub panel_chain: Option<PanelChainConfig>,
     /// The panel identification rig (`flipflow identify`), if the world is one.
     #[serde(default)]
-    pub identify: Option<crate::panel::IdentifyConfig>,
+    pub identify: Option<IdentifyConfig>,
     /// The file this scenario was read from, for error messages (not serialised).
     #[serde(skip)]
     pub source: Option<PathBuf>,

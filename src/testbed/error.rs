@@ -42,3 +42,16 @@ pub enum TestbedError {
         step: u64,
     },
 }
+
+impl TestbedError {
+    /// A [`TestbedError::Invalid`] for `field` of the scenario file `file`, with
+    /// `value` and what is wrong with it and how to fix it (`reason`).
+    pub fn invalid(file: &str, field: &str, value: f64, reason: &str) -> Self {
+        Self::Invalid {
+            file: file.to_string(),
+            field: field.to_string(),
+            value: format!("{value}"),
+            reason: reason.to_string(),
+        }
+    }
+}

@@ -46,7 +46,6 @@
 pub mod bench;
 pub use crate::channels;
 pub mod components;
-mod config;
 mod error;
 pub mod recording;
 pub mod resources;
@@ -54,8 +53,8 @@ pub mod systems;
 mod world;
 
 pub use crate::engine::RunEnd;
+pub use crate::scenario::{DEFAULT_STEPS_PER_PERIOD, TestbedConfig};
 pub use bench::bench_figures;
-pub use config::{DEFAULT_STEPS_PER_PERIOD, TestbedConfig};
 pub use error::TestbedError;
 pub use systems::StepSet;
 pub use world::{GRAVITY_M_S2, Testbed, TestbedRun, simulate, steps_for};

@@ -101,12 +101,7 @@ impl Testbed {
         let omega = m.exciter.omega_rad_s;
         let origin = scenario.origin();
         config.validate(omega, &|field: &str, value: f64, reason: &str| {
-            TestbedError::Invalid {
-                file: origin.clone(),
-                field: field.to_string(),
-                value: format!("{value}"),
-                reason: reason.to_string(),
-            }
+            TestbedError::invalid(&origin, field, value, reason)
         })?;
         let dt = config.dt_s(omega);
         let integration_parameters = IntegrationParameters {

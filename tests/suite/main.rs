@@ -2,6 +2,7 @@
 //! (one link instead of one per file). Run one module with
 //! `cargo test --release --test suite MODULE::`.
 
+mod channels;
 mod cli_bad_input;
 mod cli_commands;
 mod common;

@@ -9,6 +9,9 @@ use crate::material::PanelMaterial;
 /// it; cast polyurethane screen media are 1.1–1.25 g/cm³, we take 1.2 g/cm³.
 pub const POLYURETHANE_DENSITY_KG_M3: f64 = 1200.0;
 
+/// The identification rig's default drive amplitude, m: the paper's x2 of 9.58 mm.
+pub const DEFAULT_DRIVE_AMPLITUDE_M: f64 = 9.58e-3;
+
 /// The flexible screen panel as a chain of rigid segments (`panel_chain` in a scenario).
 ///
 /// Geometry (§3.2): x along the span (the deck direction), y normal to the panel,
@@ -48,6 +51,11 @@ pub struct PanelChainConfig {
     pub damping_ratio: f64,
     /// Height of the side baffles above the panel, m.
     pub baffle_height_m: f64,
+    /// The relative stroke of clamp B, m, that the loaded machine's end walls leave
+    /// room for (default 9.58 mm, the identification rig's default drive amplitude,
+    /// so the machine's bed has the geometry of the bed that was identified). A
+    /// larger x2 is harmless: the panel slides under the end walls.
+    pub end_wall_stroke_m: f64,
 }
 
 impl Default for PanelChainConfig {
@@ -67,6 +75,7 @@ impl Default for PanelChainConfig {
             bending: true,
             damping_ratio: 0.05,
             baffle_height_m: 0.25,
+            end_wall_stroke_m: DEFAULT_DRIVE_AMPLITUDE_M,
         }
     }
 }
@@ -107,6 +116,7 @@ impl PanelChainConfig {
             ("panel_chain.density_kg_m3", self.density_kg_m3),
             ("panel_chain.mount_stretch", self.mount_stretch),
             ("panel_chain.baffle_height_m", self.baffle_height_m),
+            ("panel_chain.end_wall_stroke_m", self.end_wall_stroke_m),
         ];
         for (field, value) in positive {
             if !(value.is_finite() && value > 0.0) {
@@ -227,7 +237,7 @@ pub struct IdentifyConfig {
 impl Default for IdentifyConfig {
     fn default() -> Self {
         Self {
-            amplitude_m: 9.58e-3,
+            amplitude_m: DEFAULT_DRIVE_AMPLITUDE_M,
             omega_rad_s: 70.0,
             settle_s: 0.4,
             settle_damping_per_s: 30.0,

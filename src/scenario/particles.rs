@@ -2,8 +2,6 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::material::{MaterialTable, PairwiseMode};
-
 /// Particle density, kg/m³ (§3.2, the particle parameters of Figure 7b).
 pub const PAPER_DENSITY_KG_M3: f64 = 2860.0;
 /// Particle radii of the three size classes, m (§3.2: 4.5, 7.5 and 12.5 mm).
@@ -38,7 +36,7 @@ pub struct SizeClass {
 }
 
 /// Friction coefficients of the particle contacts, applied pairwise (see
-/// [`MaterialTable`]).
+/// [`MaterialTable`](crate::dem::MaterialTable)).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct FrictionPairs {
@@ -149,11 +147,6 @@ impl ParticlesConfig {
             count: PAPER_PARTICLE_COUNT,
             ..Self::default()
         }
-    }
-
-    /// The pairwise friction and restitution table of these particles.
-    pub fn material_table(&self) -> MaterialTable {
-        MaterialTable::from_config(self)
     }
 
     /// Count fractions of the size classes, normalised to sum to one.
@@ -277,4 +270,14 @@ impl ParticlesConfig {
         positive("particles.cut_size_m", self.cut_size_m, "the cut size")?;
         Ok(())
     }
+}
+
+/// How the pairwise coefficients are enforced.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PairwiseMode {
+    /// The Max combine rule when it reproduces the table exactly, hooks otherwise.
+    #[default]
+    Auto,
+    /// Always the contact-modification hook ([`PairwiseMaterials`](crate::dem::PairwiseMaterials)).
+    Hooks,
 }
