@@ -1,4 +1,4 @@
-//! Profile harness for the DEM tray (issue 6): an interleaved A/B of a warmed tray
+//! Profile harness for the DEM tray: an interleaved A/B of a warmed tray
 //! with chosen integration settings (B) against the recommended ones (A), with
 //! contacts per particle and a few physical observables.
 //!

@@ -1,4 +1,4 @@
-//! Screening with 2 and with 4 solver substeps over several seeds (issue 6: does the
+//! Screening with 2 and with 4 solver substeps over several seeds (does the
 //! cheaper substep count change the screening result?). The world of
 //! `tests/suite/dem_screening.rs`: 240 spheres, half 5 % below and half 5 % above the
 //! aperture's half-width, on the paper's apertured panel vibrated at 9.58 mm /

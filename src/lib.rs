@@ -1,6 +1,6 @@
 //! flipflow: dynamics of vibrating flip-flow screens (VFFS).
 //!
-//! See `DESIGN` notes in the README for the map: scenarios are read from RON files
+//! docs/architecture.md is the map: scenarios are read from RON files
 //! (`scenario`), run by an engine (`lumped` or `testbed`), produce a [`trace::Trace`],
 //! which `analysis` reduces and `record`/`plot` write out.
 #![warn(missing_docs)]

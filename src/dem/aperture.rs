@@ -18,7 +18,7 @@ pub const PAPER_PANEL_THICKNESS_M: f64 = 4.0e-3;
 /// Aperture size along x and z, m (§3.2: 8 × 25 mm; the paper gives no orientation:
 /// here the 8 mm side runs along the deck, so one row fits each 20.5 mm segment).
 pub const PAPER_APERTURE_M: [f64; 2] = [8.0e-3, 25.0e-3];
-/// Default number of panel segments (issue 6: at least 16).
+/// Default number of panel segments (at least 16: one aperture row each).
 pub const DEFAULT_SEGMENTS: usize = 16;
 /// Default hole pitch across the deck, m. Not given by the paper: five apertures across
 /// the 150 mm width.

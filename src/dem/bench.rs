@@ -76,7 +76,7 @@ pub struct TrayBench {
     pub seed: u64,
 }
 
-/// Particle counts of the benchmark (issue 6).
+/// Particle counts of the benchmark (the 800 of the paper, and 4× and 16× as many).
 pub const COUNTS: [usize; 4] = [100, 800, 3200, 12_800];
 /// Settling time on the still deck before timing, s (the bed forms in ~0.3 s).
 pub const SETTLE_S: f64 = 0.35;
@@ -240,7 +240,7 @@ pub fn bench_figures() -> Vec<Figure> {
             "simulated s per wall s",
             1.0 / r.wall_per_sim(),
             "s/s",
-            target_800(">= 0.15 with the 16-segment panel (issue 6)"),
+            target_800(">= 0.15 with the 16-segment panel"),
         ));
         out.push(fig(
             "simulated s per CPU s",
@@ -295,7 +295,7 @@ pub fn bench_figures() -> Vec<Figure> {
                 "dem tray, 800 particles: CPU per step, length_unit 1 m over 9 mm",
                 m.cpu_step_s / r.cpu_step_s,
                 "×",
-                "DESIGN.md §3: ~300× (1000 balls)",
+                "~300× measured early on (1000 balls)",
             ));
         }
     }
@@ -319,7 +319,7 @@ fn ab_figures() -> Vec<Figure> {
         ),
         ab_cpu_ratio(&mut new, &mut old, TIMED_STEPS),
         "×",
-        "0.5 (issue 6: 2× on the particles)",
+        "0.5 (2× on the particles)",
     ));
     // Same seed, same physics: the hooks set the very coefficients the Max rule
     // gives, so both trays follow the same trajectory and an interleaved A/B

@@ -15,7 +15,7 @@
 //! friction 0.45 particle–particle, 0.48 particle–panel, 0.63 particle–baffle, 800
 //! particles on a 150 × 328 × 4 mm panel with 8 × 25 mm apertures. The paper's
 //! E = 1200 MPa and ν = 0.25 do not enter: rapier's contacts are soft velocity
-//! constraints, not a Hertz law (DESIGN.md §3).
+//! constraints, not a Hertz law (docs/architecture.md).
 //!
 //! A sphere sliding on a surface with friction μ decelerates at `μ g` while it slips
 //! (Coulomb); a free sphere slips until `v = 5/7 v₀` and then rolls. Screening

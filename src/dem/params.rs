@@ -3,7 +3,7 @@
 //! Rapier scales its tolerances by `length_unit` (default 1 m): prediction distance
 //! 0.02 L, allowed penetration 0.005 L, corrective velocity 3 L/s, velocity cap 400 L/s.
 //! For 4.5–12.5 mm spheres at L = 1 m the 20 mm prediction distance makes every sphere
-//! keep speculative contacts with its whole neighbourhood (~300× slower, DESIGN.md §3);
+//! keep speculative contacts with its whole neighbourhood (~300× slower, docs/architecture.md);
 //! at L ≈ the particle size the neighbourhood is the touching spheres only. The
 //! velocity cap then falls to 400 L/s (3.6 m/s at L = 9 mm), below the ~7 m/s of a
 //! snapping panel, so it is raised to an explicit speed.
@@ -31,7 +31,7 @@
 use rapier3d_f64::prelude::{IntegrationParameters, PhysicsWorld, RigidBodyBuilder, Vector};
 
 /// Largest particle speed the solver must allow, m/s: the flip-flow panel's snap
-/// reaches ~7 m/s (DESIGN.md §3); twice that leaves room for ejected particles.
+/// reaches ~7 m/s (docs/architecture.md); twice that leaves room for ejected particles.
 pub const DEFAULT_MAX_SPEED_M_S: f64 = 15.0;
 
 /// Solver substeps per step (rapier's `num_solver_iterations`, default 4). At the

@@ -3,7 +3,7 @@
 //! A particle has *passed* once its centre is more than its radius below the deck's
 //! lower face (it is wholly under the deck) while within the deck's x range, so
 //! particles leaving over the discharge end are not counted. Each particle counts
-//! once. Screening efficiency is reported as undersize recovery (issue 6):
+//! once. Screening efficiency is reported as undersize recovery:
 //!
 //! `E_u = passed undersize / total undersize`,
 //!

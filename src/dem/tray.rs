@@ -22,7 +22,7 @@ pub const GRAVITY_M_S2: f64 = 9.81;
 pub const DEFAULT_AMPLITUDE_M: f64 = 9.58e-3;
 /// Excitation frequency, rad/s (the paper's 70 rad/s operating point).
 pub const DEFAULT_OMEGA_RAD_S: f64 = 70.0;
-/// Default time step, s (DESIGN.md §2: stable with particles at 2e-4).
+/// Default time step, s (stable with particles at 2e-4, docs/dem.md).
 pub const DEFAULT_DT_S: f64 = 2e-4;
 /// Height of the baffles and end walls, m.
 const WALL_HEIGHT_M: f64 = 0.25;

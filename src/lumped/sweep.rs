@@ -1,7 +1,7 @@
 //! Frequency sweeps: steady-state amplitudes against ω with F0 = m·r·ω² (Fig. 13).
 //!
 //! Points are independent simulations, run in parallel with rayon (across runs, not
-//! within one: see DESIGN §3 on threads).
+//! within one: see docs/architecture.md on threads).
 
 use rayon::prelude::*;
 

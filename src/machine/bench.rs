@@ -19,7 +19,7 @@ use crate::testbed::Testbed;
 pub const COUNTS: [usize; 4] = [100, 800, 3200, 12_800];
 /// Time step of the benchmark, s (the loaded worlds' `testbed.dt_s`).
 pub const DT_S: f64 = 4.0e-4;
-/// The smaller step also timed at 800 particles, s (the DESIGN spike's).
+/// The smaller step also timed at 800 particles, s (an early spike's step).
 pub const DT_SMALL_S: f64 = 2.0e-4;
 /// Excitation frequency of the benchmark machine, rad/s (the scenario default).
 const OMEGA_RAD_S: f64 = 70.0;
@@ -241,7 +241,7 @@ pub fn bench_figures() -> anyhow::Result<Vec<Figure>> {
             machine / tray,
             "×",
             format!(
-                "1 closes the gap (issue 6: bare particles ran ~2× faster); alternating periods: machine {machine:.3}, tray {tray:.3} simulated s per wall s"
+                "1 means the machine costs what its bare particles cost (they once ran ~2× faster); alternating periods: machine {machine:.3}, tray {tray:.3} simulated s per wall s"
             ),
         ));
     }

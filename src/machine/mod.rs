@@ -1,4 +1,4 @@
-//! The loaded machine (issue 6, item 4): the testbed's frames with a panel chain and
+//! The loaded machine: the testbed's frames with a panel chain and
 //! its material group between them, coupled in a staggered way.
 //!
 //! Files: `state.rs` (the [`DeckState`] resource), `install.rs` (validation, the
@@ -13,7 +13,7 @@
 //! screening counter of the run, the deck's trace, and its 3D scene entities. It does
 //! not own the panel chain, the particles or the frames.
 //!
-//! ## Staggered coupling (DESIGN §2 "Frame–panel coupling")
+//! ## Staggered coupling
 //! A 15 g segment jointed to a 1.3 t frame is an extreme mass ratio for an iterative
 //! solver, so the frames and the deck are not jointed. Each step n:
 //! 1. the frames receive the deck's forces measured in step n − 1 (explicit, one step
@@ -55,7 +55,7 @@
 //!
 //! ## References
 //! - The paper, §3.2 (panel and particles), §3.5 (Eq. 18 with the panel element).
-//! - DESIGN.md §2 (staggered frame–panel coupling).
+//! - docs/machine.md (the coupling, measured) and docs/architecture.md (two worlds).
 
 pub mod bench;
 mod coupling;

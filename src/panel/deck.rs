@@ -32,7 +32,7 @@
 //!
 //! ## References
 //! - The paper, §3.1–3.3 (panel with baffles and a material group, Figure 6).
-//! - DESIGN.md §2 "Panel chain", "Particles", "Frame–panel coupling".
+//! - docs/panel.md (the chain and the deck), docs/dem.md (the particles).
 
 use rapier3d_f64::prelude::*;
 

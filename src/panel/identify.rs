@@ -109,7 +109,7 @@ pub struct IdentifyRow {
     /// and bed mass, N/m.
     pub estimated_stiffness_n_per_m: Option<f64>,
     /// The Kelvin–Voigt damping whose loop at ω has the measured energy:
-    /// c = D K / ω (for small D; DESIGN's Kelvin–Voigt identity), N·s/m.
+    /// c = D K / ω (for small D: the Kelvin–Voigt element's loss factor), N·s/m.
     pub loop_damping_n_s_per_m: f64,
     /// Wall time of the runs (all replicates), s.
     pub wall_s: f64,

@@ -1,4 +1,4 @@
-//! The flexible screen panel (issue 6, items 1 and 3): the panel as a chain of rigid
+//! The flexible screen panel: the panel as a chain of rigid
 //! segments with the Ogden planar tension law, Prony relaxation and plate bending
 //! ([`PanelChain`], [`LinkLaw`]); real apertures in each segment's compound collider
 //! (`dem::AperturePlate`); kinematic clamps whose reactions are the panel's end forces;
@@ -15,7 +15,7 @@
 //!
 //! ## References
 //! - The paper, §3.2–3.4, Eqs. 4, 7, 10–17, Tables 1–2, Figs. 7–9.
-//! - DESIGN.md §2 "Testbed" and §3 (rapier traps).
+//! - docs/panel.md; docs/architecture.md (the rapier behaviours relied on).
 
 pub mod axial;
 pub mod chain;
@@ -64,7 +64,7 @@ pub fn bench_figures() -> Vec<crate::bench::Figure> {
             "panel: bare 16-segment chain, per step",
             bare * 1e3,
             "ms/step",
-            "< 0.1 (DESIGN spike: 0.04 at 1 substep)",
+            "< 0.1 (an early spike: 0.04 at 1 substep)",
         ),
         crate::bench::Figure::new(
             "panel: identification rig, 100 particles",

@@ -40,7 +40,8 @@
 //! `FixedUpdate` without bevy_app).
 //!
 //! ## References
-//! - Eq. 18 and Table 3 of the paper (`paper/vffs-coupling-paper.txt`).
+//! - Eq. 18 and Table 3 of the paper (*Dynamic Analysis and Optimization of the
+//!   Coupling System of Vibrating Flip-Flow Screen and Material Group*).
 //! - Rapier user guide: <https://rapier.rs/docs/>
 
 pub mod bench;

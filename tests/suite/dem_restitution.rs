@@ -104,7 +104,7 @@ fn zero_restitution_does_not_bounce() {
 
 #[test]
 fn restitution_of_a_single_impact_does_not_depend_on_the_length_unit() {
-    // DESIGN.md §3 warns that large prediction distances kill bounce. For one sphere on
+    // Rapier's restitution pass is killed by large prediction distances (docs/architecture.md). For one sphere on
     // a slab the restitution pass still acts on the first step with an impulse, so the
     // rebound ratio is e at L = 1 m too (the speculative contact carries no impulse
     // before impact, so the contact is still "new" when it does).

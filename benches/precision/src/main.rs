@@ -1,4 +1,4 @@
-//! The same vibrated tray in rapier3d (f32) and rapier3d-f64 (issue 6: what would
+//! The same vibrated tray in rapier3d (f32) and rapier3d-f64 (what would
 //! close the gap?). A standalone crate, not part of flipflow's build:
 //!
 //! `cd benches/precision && CARGO_TARGET_DIR=../../target cargo run --release -- COUNT STEPS`
