@@ -11,8 +11,14 @@
 //!
 //! The engine checks the stop flag between two steps, so a stopped run's trace is
 //! complete up to its last step, and reports [`RunEnd::Interrupted`].
+//!
+//! What the engines share beyond the run shape lives here too: [`spring_params`],
+//! the bridge from the scenario's shear-spring section to the spring's own type.
 
 use std::sync::atomic::{AtomicBool, Ordering};
+
+use crate::scenario::{FractionalMethod, ShearSprings, X0Policy};
+use crate::spring::{FractionalScheme, FrictionParams, SpringParams, ViscousParams, X0Rule};
 
 /// How many times per run an engine calls the observer, at most.
 pub const PROGRESS_CALLS_PER_RUN: u64 = 1000;
@@ -163,6 +169,41 @@ impl StepLoop<'_, '_> {
                 dt_s: self.dt_s,
             });
         }
+    }
+}
+
+/// One shear spring's parameters from a scenario's `machine.shear_springs` section:
+/// the bridge between the scenario's file format and the spring's own type, which
+/// every engine that builds springs (lumped, testbed, the optimiser's stiffness probe)
+/// uses.
+pub fn spring_params(s: &ShearSprings) -> SpringParams {
+    SpringParams {
+        elastic_poly: s.elastic_poly.clone(),
+        stiffness_scale: s.stiffness_scale,
+        friction: s.friction.enabled.then(|| FrictionParams {
+            max_force_poly_n: s.friction.max_force_poly_n.clone(),
+            a2_poly_mm: s.friction.a2_poly_mm.clone(),
+        }),
+        viscous: s.viscous.enabled.then_some(ViscousParams {
+            alpha: s.viscous.alpha,
+            coefficient_n_s_alpha_per_mm: s.viscous.coefficient_n_s_alpha_per_mm,
+            scheme: match s.viscous.method {
+                FractionalMethod::GrunwaldLetnikov => FractionalScheme::GrunwaldLetnikov,
+                FractionalMethod::SumOfExponentials => FractionalScheme::SumOfExponentials,
+            },
+        }),
+        x0: match s.x0_policy {
+            X0Policy::PreviousPeriod {
+                min_mm,
+                max_mm,
+                initial_mm,
+            } => X0Rule::PreviousPeriod {
+                min_mm,
+                max_mm,
+                initial_mm,
+            },
+            X0Policy::Fixed { x0_mm } => X0Rule::Fixed { x0_mm },
+        },
     }
 }
 

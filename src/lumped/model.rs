@@ -93,7 +93,11 @@ impl LumpedModel {
             (0.0, 0.0)
         };
         let dt = s.dt_s();
-        let spring = ShearSpring::new(&mc.shear_springs, dt, s.period_s())?;
+        let spring = ShearSpring::new(
+            &crate::engine::spring_params(&mc.shear_springs),
+            dt,
+            s.period_s(),
+        )?;
         let mut model = Self {
             m: [[m1 + m2, m2], [m2, m2]],
             c: [mc.support.damping_n_s_per_m, cz],

@@ -46,7 +46,7 @@ pub fn dynamic_stiffness_curve(
     amplitudes_m
         .iter()
         .map(|&amplitude_m| {
-            let mut spring = ShearSpring::new(springs, dt, period)?;
+            let mut spring = ShearSpring::new(&crate::engine::spring_params(springs), dt, period)?;
             let mut t = Vec::with_capacity(n_steps + 1);
             let mut x = Vec::with_capacity(n_steps + 1);
             let mut f = Vec::with_capacity(n_steps + 1);

@@ -13,10 +13,13 @@
 //! or the explicit force of the testbed), [`ShearSpring::commit`] accepts the step.
 //! The time step is fixed at construction (the fractional memory is sampled on it).
 //!
+//! The spring takes its own parameter type, [`SpringParams`]; the engines build it from
+//! a scenario's `machine.shear_springs` with [`crate::engine::spring_params`].
+//!
 //! ## x0 policy
-//! [`X0Policy::PreviousPeriod`]: x0 is half the peak-to-peak of x over the previous
+//! [`X0Rule::PreviousPeriod`]: x0 is half the peak-to-peak of x over the previous
 //! excitation period, held constant within a period and clamped to a range where the
-//! Table 3 polynomials stay physical. [`X0Policy::Fixed`]: a constant x0.
+//! Table 3 polynomials stay physical. [`X0Rule::Fixed`]: a constant x0.
 
 pub mod berg;
 pub mod fractional;
@@ -25,7 +28,70 @@ pub mod polynomial;
 pub use berg::BergFriction;
 pub use fractional::FractionalDerivative;
 
-use crate::scenario::{FractionalMethod, ShearSprings, X0Policy};
+/// How x0, the loop amplitude the polynomials are evaluated at, is found.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum X0Rule {
+    /// Half the peak-to-peak deflection over the previous excitation period, held within
+    /// a period and clamped to `[min_mm, max_mm]`; `initial_mm` in the first period.
+    PreviousPeriod {
+        /// Lower clamp, mm.
+        min_mm: f64,
+        /// Upper clamp, mm.
+        max_mm: f64,
+        /// x0 during the first period, mm.
+        initial_mm: f64,
+    },
+    /// A constant x0, mm.
+    Fixed {
+        /// The loop amplitude, mm.
+        x0_mm: f64,
+    },
+}
+
+/// How D^α is evaluated (see [`FractionalDerivative`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FractionalScheme {
+    /// Grünwald–Letnikov with the full memory.
+    GrunwaldLetnikov,
+    /// A short exact window plus a sum-of-exponentials tail.
+    SumOfExponentials,
+}
+
+/// Berg friction's amplitude-dependent parameters (Eqs. 19–21), in the paper's units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrictionParams {
+    /// F_fmax(x0) in N, x0 in mm: polynomial coefficients, constant term first.
+    pub max_force_poly_n: Vec<f64>,
+    /// a2(x0) in mm, x0 in mm: polynomial coefficients, constant term first.
+    pub a2_poly_mm: Vec<f64>,
+}
+
+/// The fractional viscoelastic force F_v = b·D^α x (Eq. 22).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViscousParams {
+    /// α, 0 < α < 1.
+    pub alpha: f64,
+    /// b in N·s^α/mm (the paper's unit; converted to SI inside).
+    pub coefficient_n_s_alpha_per_mm: f64,
+    /// The evaluation scheme.
+    pub scheme: FractionalScheme,
+}
+
+/// One spring's parameters, the spring's own type: the Table 3 polynomials in the
+/// paper's millimetre/newton form (converted to SI inside, by [`polynomial`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpringParams {
+    /// k_e(x0) in N/mm, x0 in mm: polynomial coefficients, constant term first.
+    pub elastic_poly: Vec<f64>,
+    /// Factor on k_e.
+    pub stiffness_scale: f64,
+    /// Berg friction, if applied.
+    pub friction: Option<FrictionParams>,
+    /// The fractional viscoelastic force, if applied.
+    pub viscous: Option<ViscousParams>,
+    /// The x0 rule.
+    pub x0: X0Rule,
+}
 
 /// Errors constructing a spring from scenario values.
 #[derive(Debug, thiserror::Error)]
@@ -97,13 +163,13 @@ pub struct ShearSpring {
 }
 
 impl ShearSpring {
-    /// A spring at rest from scenario values, stepped with `dt_s`; `period_s` is the
-    /// excitation period the x0 policy measures loops over.
-    pub fn new(cfg: &ShearSprings, dt_s: f64, period_s: f64) -> Result<Self, SpringError> {
+    /// A spring at rest with parameters `cfg`, stepped with `dt_s`; `period_s` is the
+    /// excitation period the x0 rule measures loops over.
+    pub fn new(cfg: &SpringParams, dt_s: f64, period_s: f64) -> Result<Self, SpringError> {
         let mm = polynomial::MM_PER_M;
-        let (x0_m, tracker) = match cfg.x0_policy {
-            X0Policy::Fixed { x0_mm } => (x0_mm / mm, None),
-            X0Policy::PreviousPeriod {
+        let (x0_m, tracker) = match cfg.x0 {
+            X0Rule::Fixed { x0_mm } => (x0_mm / mm, None),
+            X0Rule::PreviousPeriod {
                 min_mm,
                 max_mm,
                 initial_mm,
@@ -121,9 +187,9 @@ impl ShearSpring {
                 }),
             ),
         };
-        let range = match cfg.x0_policy {
-            X0Policy::Fixed { x0_mm } => (x0_mm, x0_mm),
-            X0Policy::PreviousPeriod { min_mm, max_mm, .. } => (min_mm, max_mm),
+        let range = match cfg.x0 {
+            X0Rule::Fixed { x0_mm } => (x0_mm, x0_mm),
+            X0Rule::PreviousPeriod { min_mm, max_mm, .. } => (min_mm, max_mm),
         };
         let check = |field: &'static str, f: &dyn Fn(f64) -> f64| -> Result<(), SpringError> {
             for i in 0..=64 {
@@ -142,9 +208,9 @@ impl ShearSpring {
         check("elastic_poly", &|x| {
             polynomial::stiffness_n_per_m(&cfg.elastic_poly, x) / mm
         })?;
-        let (friction_polys, friction) = if cfg.friction.enabled {
-            let fp = cfg.friction.max_force_poly_n.clone();
-            let ap = cfg.friction.a2_poly_mm.clone();
+        let (friction_polys, friction) = if let Some(fc) = &cfg.friction {
+            let fp = fc.max_force_poly_n.clone();
+            let ap = fc.a2_poly_mm.clone();
             check("friction.max_force_poly_n", &|x| {
                 polynomial::max_friction_n(&fp, x)
             })?;
@@ -157,18 +223,18 @@ impl ShearSpring {
         } else {
             (None, None)
         };
-        let viscous = cfg.viscous.enabled.then(|| {
-            let a = cfg.viscous.alpha;
-            let d = match cfg.viscous.method {
-                FractionalMethod::GrunwaldLetnikov => {
+        let viscous = cfg.viscous.map(|v| {
+            let a = v.alpha;
+            let d = match v.scheme {
+                FractionalScheme::GrunwaldLetnikov => {
                     FractionalDerivative::grunwald_letnikov(a, dt_s)
                 }
-                FractionalMethod::SumOfExponentials => {
+                FractionalScheme::SumOfExponentials => {
                     FractionalDerivative::sum_of_exponentials(a, dt_s)
                 }
             };
             (
-                polynomial::viscous_coefficient_si(cfg.viscous.coefficient_n_s_alpha_per_mm),
+                polynomial::viscous_coefficient_si(v.coefficient_n_s_alpha_per_mm),
                 d,
             )
         });

@@ -181,7 +181,11 @@ impl Testbed {
         };
         world.spawn((
             ShearSpringBank {
-                spring: ShearSpring::new(&m.shear_springs, dt, scenario.period_s())?,
+                spring: ShearSpring::new(
+                    &crate::engine::spring_params(&m.shear_springs),
+                    dt,
+                    scenario.period_s(),
+                )?,
                 count: m.shear_springs.count,
                 force: Default::default(),
             },
