@@ -68,5 +68,6 @@ mod state;
 
 pub use bench::bench_figures;
 pub use install::{MAX_DECK_DT_S, deck_substeps, install};
+pub use recording::DECK_SCENE_TOPIC;
 pub use run::{MachineRun, simulate};
 pub use state::{DECK_CHANNELS, DeckState};

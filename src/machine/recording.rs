@@ -1,11 +1,27 @@
 //! The deck's share of a recording: its trace sample of each step, the `/deck` and
-//! `/screening` topics and the deck's scene entities.
+//! `/screening` topics and the deck's 3D scene on a topic of its own, `/deck_scene`
+//! (the frames' `/scene` is the testbed's; one `SceneUpdate` per topic and time keeps
+//! each whole after a seek).
 
 use bevy_ecs::prelude::*;
 
 use super::scene;
 use super::state::{DECK_CHANNELS, DeckState};
+use crate::record::ScalarChannel;
+use crate::testbed::recording::SceneChannel;
 use crate::testbed::resources::{RecordingSlot, StepClock, TraceSink};
+
+/// Topic of the deck's 3D scene (`foxglove.SceneUpdate`): the entities `panel`,
+/// `deck_walls` and `particles`, all in one message per display tick.
+pub const DECK_SCENE_TOPIC: &str = "/deck_scene";
+
+/// The deck's recording channels, made on the first recorded step.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct DeckChannels {
+    deck: ScalarChannel,
+    screening: ScalarChannel,
+    scene: SceneChannel,
+}
 
 /// Append the deck's sample of t_n to its trace, and log it, the screening counts and
 /// the deck's scene entities to the recording.
@@ -28,7 +44,7 @@ pub(super) fn deck_record(
         deck.screening.passed_total() as f64,
     ];
     let t = clock.time_s();
-    if clock.step % sink.every == 0 {
+    if clock.step.is_multiple_of(sink.every) {
         deck.trace.push(t, &sample);
     }
     let slot = &mut *slot;
@@ -50,9 +66,12 @@ pub(super) fn deck_record(
             .collect();
         let made = rec
             .add_scalars("/deck", "Deck", &DECK_CHANNELS)
-            .and_then(|d| {
-                rec.add_scalars("/screening", "Screening", &units)
-                    .map(|s| (d, s))
+            .and_then(|deck| {
+                Ok(DeckChannels {
+                    deck,
+                    screening: rec.add_scalars("/screening", "Screening", &units)?,
+                    scene: rec.add_scene(DECK_SCENE_TOPIC)?,
+                })
             });
         match made {
             Ok(c) => deck.channels = Some(c),
@@ -62,11 +81,11 @@ pub(super) fn deck_record(
             }
         }
     }
-    let (deck_ch, screen_ch) = deck.channels.expect("made above");
+    let ch = deck.channels.expect("made above");
     if rec.wants_numeric(clock.step) {
-        r = rec.log_scalars(deck_ch, t, &sample);
+        r = rec.log_scalars(ch.deck, t, &sample);
     }
-    if r.is_ok() && clock.step % deck.screening_every == 0 {
+    if r.is_ok() && clock.step.is_multiple_of(deck.screening_every) {
         let tr = deck.screening.trace();
         if !tr.is_empty() {
             let row: Vec<f64> = tr
@@ -74,12 +93,12 @@ pub(super) fn deck_record(
                 .iter()
                 .map(|c| c.values[c.values.len() - 1])
                 .collect();
-            r = rec.log_scalars(screen_ch, t, &row);
+            r = rec.log_scalars(ch.screening, t, &row);
         }
     }
     if r.is_ok() && rec.wants_display(clock.step) {
         let entities = scene::deck_entities(&deck.deck, &deck.alive, &deck.world, t);
-        r = rec.log_scene_entities(t, entities);
+        r = rec.log_scene(ch.scene, t, entities);
     }
     if let Err(e) = r {
         slot.error.get_or_insert(e.into());

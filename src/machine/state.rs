@@ -6,7 +6,6 @@ use rapier3d_f64::prelude::PhysicsWorld;
 
 use crate::dem::ScreeningCounter;
 use crate::panel::deck::PanelDeck;
-use crate::record::ScalarChannel;
 use crate::trace::Trace;
 
 /// Channels of the deck's trace (also the `/deck` topic), in order.
@@ -51,8 +50,9 @@ pub struct DeckState {
     pub clamp_force_x_n: (f64, f64),
     /// The deck's trace (at the testbed trace's decimation).
     pub trace: Trace,
-    /// Recording channels (`/deck`, `/screening`), made on the first recorded step.
-    pub(super) channels: Option<(ScalarChannel, ScalarChannel)>,
+    /// Recording channels (`/deck`, `/screening`, `/deck_scene`), made on the first
+    /// recorded step.
+    pub(super) channels: Option<super::recording::DeckChannels>,
     /// Steps between two screening samples.
     pub(super) screening_every: u64,
 }

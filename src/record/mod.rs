@@ -11,7 +11,9 @@
 //!   `default-features = false`: no tokio, no websocket), written with the `mcap`
 //!   crate's `Writer`, so chunking, metadata and attachments stay under our control.
 //! - Numeric topics use a schema generated at run time ([`ScalarSchema`]): one message
-//!   per sample with a `timestamp` and one `double` per channel.
+//!   per sample with a `timestamp` and one `double` per channel. A trace goes to
+//!   `/trace` in SI units and, for Foxglove's plots, to `/plot` in mm and kN
+//!   ([`TraceTopics`]).
 //! - Log time, publish time and every message's `timestamp` are the simulation time
 //!   (Foxglove's 3D panel places entities by the message timestamp).
 //! - The scenario RON, seed, dt and version go into the metadata record `flipflow`
@@ -23,6 +25,7 @@
 
 mod error;
 mod metadata;
+mod plot_units;
 mod recorder;
 mod scalar_schema;
 mod time;
@@ -30,6 +33,7 @@ mod trace_mcap;
 
 pub use error::RecordError;
 pub use metadata::{METADATA_RECORD_NAME, Metadata, SCENARIO_ATTACHMENT_NAME};
+pub use plot_units::{PLOT_MESSAGE, PLOT_TOPIC, PlotField, TraceTopics, plot_field};
 pub use recorder::{
     CHUNK_SIZE_BYTES, McapRecorder, MessageChannel, RecordingSummary, ScalarChannel,
 };

@@ -2,7 +2,7 @@
 
 use std::path::Path;
 
-use super::{McapRecorder, Metadata, RecordError, RecordingSummary, ScalarSchema};
+use super::{McapRecorder, Metadata, RecordError, RecordingSummary, ScalarSchema, TraceTopics};
 use crate::trace::Trace;
 
 /// Topic of trace samples written by [`write_trace_mcap`] (and by the testbed's
@@ -12,7 +12,8 @@ pub const TRACE_TOPIC: &str = "/trace";
 pub const TRACE_MESSAGE: &str = "Trace";
 
 /// Write every channel of `trace` to an MCAP file at `path` (atomically) as fields of
-/// [`TRACE_TOPIC`], so Foxglove's Plot panel draws `/trace.<channel>` against time.
+/// [`TRACE_TOPIC`], and in plot units on [`PLOT_TOPIC`](super::PLOT_TOPIC), so
+/// Foxglove's Plot panel draws `/plot.x1_mm` (and `/trace.x1_m`) against time.
 pub fn write_trace_mcap(
     trace: &Trace,
     path: &Path,
@@ -24,13 +25,13 @@ pub fn write_trace_mcap(
         .iter()
         .map(|c| (c.name.as_str(), c.unit.as_str()))
         .collect();
-    let ch = rec.add_scalar_channel(TRACE_TOPIC, TRACE_MESSAGE, &fields)?;
+    let mut topics = TraceTopics::add(&mut rec, TRACE_MESSAGE, &fields)?;
     let mut row = vec![0.0; trace.channels.len()];
     for (i, &t) in trace.time_s.iter().enumerate() {
         for (r, c) in row.iter_mut().zip(&trace.channels) {
             *r = c.values[i];
         }
-        rec.log_scalars(ch, t, &row)?;
+        topics.log(&mut rec, t, &row)?;
     }
     rec.finish()
 }

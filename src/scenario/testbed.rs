@@ -36,10 +36,11 @@ pub struct TestbedConfig {
     /// and compared): every ⌊steps per period / this⌋-th step, at least every step.
     /// 512 matches the lumped model's default time step.
     pub trace_samples_per_period: u32,
-    /// Rate of the 3D scene and transforms in the recording, Hz (rounded to whole steps).
+    /// Rate of the 3D scene and transforms in the recording, Hz: the k-th message is
+    /// the first step at or after k / rate (exact on average; at most one per step).
     pub display_rate_hz: f64,
-    /// Rate of the numeric topics (`/trace`) in the recording, Hz (rounded to a whole
-    /// number of steps, at most one sample per step).
+    /// Rate of the numeric topics (`/trace`, `/plot`, a deck's `/deck`) in the
+    /// recording, Hz, on the same time grid as `display_rate_hz`.
     pub numeric_rate_hz: f64,
     /// Main frame box size (x along the deck, y normal, z across), m.
     pub main_frame_size_m: [f64; 3],

@@ -292,20 +292,17 @@ impl Testbed {
         &self.world.resource::<Physics>().0
     }
 
-    /// Start recording to `path`: `/trace` at `numeric_rate_hz`, `/scene` and `/tf` at
-    /// `display_rate_hz` (both from the testbed settings).
+    /// Start recording to `path`: `/trace` and `/plot` at `numeric_rate_hz`, `/scene`
+    /// and `/tf` at `display_rate_hz` (both from the testbed settings, on the time grid
+    /// of [`RateGrid`](super::recording::RateGrid)).
     pub fn start_recording(
         &mut self,
         path: &std::path::Path,
         meta: &Metadata,
     ) -> Result<(), TestbedError> {
-        let numeric = self
-            .config
-            .decimation(self.config.numeric_rate_hz, self.dt_s);
-        let display = self
-            .config
-            .decimation(self.config.display_rate_hz, self.dt_s);
-        let rec = TestbedRecording::create(path, meta, numeric, display)?;
+        let c = &self.config;
+        let rec =
+            TestbedRecording::create(path, meta, self.dt_s, c.numeric_rate_hz, c.display_rate_hz)?;
         self.world.non_send_mut::<RecordingSlot>().recording = Some(rec);
         Ok(())
     }

@@ -51,4 +51,5 @@ mod run_cli_interrupt;
 mod testbed_compare;
 mod testbed_force_balance;
 mod testbed_layout_topics;
+mod testbed_recording;
 mod testbed_world;

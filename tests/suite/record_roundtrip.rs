@@ -39,7 +39,8 @@ fn trace_round_trips_through_mcap() {
     let tr = sample_trace();
     let meta = Metadata::new("test", "(seed: 7)", 7, 1e-3);
     let summary = record::write_trace_mcap(&tr, &path, &meta).unwrap();
-    assert_eq!(summary.message_count, tr.len() as u64);
+    // Each sample on /trace and on its plot-unit copy /plot.
+    assert_eq!(summary.message_count, 2 * tr.len() as u64);
     assert!(
         !flipflow::output::temp_path_for(&path).exists(),
         "temp file renamed away"
@@ -50,9 +51,13 @@ fn trace_round_trips_through_mcap() {
         .unwrap()
         .expect("summary section present");
     let stats = s.stats.as_ref().unwrap();
-    assert_eq!(stats.message_count, tr.len() as u64);
-    assert_eq!(s.channels.len(), 1);
-    let ch = s.channels.values().next().unwrap();
+    assert_eq!(stats.message_count, 2 * tr.len() as u64);
+    assert_eq!(s.channels.len(), 2);
+    let ch = s
+        .channels
+        .values()
+        .find(|c| c.topic == TRACE_TOPIC)
+        .unwrap();
     assert_eq!(ch.topic, TRACE_TOPIC);
     assert_eq!(ch.message_encoding, "protobuf");
     let schema = ch.schema.as_ref().unwrap();
@@ -69,8 +74,11 @@ fn trace_round_trips_through_mcap() {
 
     let mut last = 0u64;
     let mut n = 0usize;
-    for (i, m) in mcap::MessageStream::new(&bytes).unwrap().enumerate() {
-        let m = m.unwrap();
+    let trace_msgs = mcap::MessageStream::new(&bytes)
+        .unwrap()
+        .map(Result::unwrap)
+        .filter(|m| m.channel.topic == TRACE_TOPIC);
+    for (i, m) in trace_msgs.enumerate() {
         assert!(m.log_time >= last, "log times monotonic");
         last = m.log_time;
         let expected_ns = (tr.time_s[i] * 1e9).round() as u64;

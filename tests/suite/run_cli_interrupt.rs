@@ -84,14 +84,14 @@ fn sigint_leaves_a_complete_recording() {
     // Keep every step in the reference trace, to index it by recorded step.
     s.testbed.trace_samples_per_period = s.testbed.steps_per_period;
     let dt = s.testbed.dt_s(s.machine.exciter.omega_rad_s);
-    let every = s.testbed.decimation(s.testbed.numeric_rate_hz, dt);
     let last_ns = samples.last().unwrap().0;
     let steps = (last_ns as f64 * 1e-9 / dt).round() as u64 + 1;
     let reference = testbed::simulate(&s, RunOptions::for_duration(steps as f64 * dt))
         .unwrap()
         .trace;
     for (k, (t_ns, values)) in samples.iter().enumerate() {
-        let i = k * every as usize;
+        // The step recorded (on the numeric rate's time grid) is the one at its time.
+        let i = (*t_ns as f64 * 1e-9 / dt).round() as usize;
         assert_eq!(
             *t_ns,
             (reference.time_s[i] * 1e9).round() as u64,
