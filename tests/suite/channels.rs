@@ -1,6 +1,7 @@
 //! Contract: one channel list. The lumped model's and the testbed's traces carry
 //! exactly `flipflow::channels::ALL` (names, units, order), a motion-only run exactly
-//! `channels::MOTION`, and every `/trace` field the Foxglove layouts plot is one of them.
+//! `channels::MOTION`, and every `/trace` (or `/plot`) field the Foxglove layouts plot is
+//! one of them.
 
 use flipflow::channels;
 use flipflow::engine::RunOptions;
@@ -35,10 +36,15 @@ fn both_engines_trace_the_one_channel_list() {
     assert_eq!(names_units(&testbed.trace), expected(&channels::ALL));
 }
 
-/// Every `/trace.<field>` path in the layouts names a channel of the list.
+/// Every `/trace.<field>` path in the layouts names a channel of the list, and every
+/// `/plot.<field>` path the plot-unit copy of one (`record::plot_field`).
 #[test]
 fn the_layouts_plot_only_listed_trace_channels() {
     let names: Vec<&str> = channels::ALL.iter().map(|(n, _)| *n).collect();
+    let plot_names: Vec<String> = channels::ALL
+        .iter()
+        .map(|(n, u)| flipflow::record::plot_field(n, u).name)
+        .collect();
     let dir = std::path::Path::new("assets/foxglove");
     let mut checked = 0;
     for entry in std::fs::read_dir(dir).unwrap() {
@@ -47,18 +53,29 @@ fn the_layouts_plot_only_listed_trace_channels() {
             continue;
         }
         let text = std::fs::read_to_string(&path).unwrap();
-        for (i, _) in text.match_indices("/trace.") {
-            let field: String = text[i + "/trace.".len()..]
-                .chars()
-                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
-                .collect();
-            assert!(
-                names.contains(&field.as_str()),
-                "{}: /trace.{field} is not in flipflow::channels::ALL",
-                path.display()
-            );
-            checked += 1;
+        for topic in ["/trace.", "/plot."] {
+            for (i, _) in text.match_indices(topic) {
+                let field: String = text[i + topic.len()..]
+                    .chars()
+                    .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                    .collect();
+                let listed = if topic == "/trace." {
+                    names.contains(&field.as_str())
+                } else {
+                    plot_names.contains(&field)
+                };
+                assert!(
+                    listed,
+                    "{}: {topic}{field} is not from flipflow::channels::ALL",
+                    path.display()
+                );
+                checked += 1;
+            }
         }
     }
-    assert!(checked > 0, "no /trace paths found in {}", dir.display());
+    assert!(
+        checked > 0,
+        "no /trace or /plot paths found in {}",
+        dir.display()
+    );
 }
