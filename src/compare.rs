@@ -143,11 +143,15 @@ pub fn compare_traces(
 
 /// Run the lumped model and the testbed on `scenario` and compare them.
 pub fn compare(scenario: &Scenario) -> Result<Comparison, TestbedError> {
-    let testbed = crate::testbed::simulate(scenario, RunOptions::default())?.trace;
+    let testbed = crate::testbed::simulate(scenario, RunOptions::default())?
+        .completed()?
+        .trace;
     let lumped = lumped_trace(scenario)?;
     compare_traces(scenario, &lumped, &testbed)
 }
 
 fn lumped_trace(scenario: &Scenario) -> Result<Trace, TestbedError> {
-    Ok(crate::lumped::simulate(scenario, RunOptions::default())?.trace)
+    Ok(crate::lumped::simulate(scenario, RunOptions::default())?
+        .completed()?
+        .trace)
 }

@@ -10,12 +10,17 @@
 //! defaults.
 //!
 //! The engine checks the stop flag between two steps, so a stopped run's trace is
-//! complete up to its last step, and reports [`RunEnd::Interrupted`].
+//! complete up to its last step, and reports [`RunEnd::Interrupted`]. Its divergence
+//! watchdog ([`crate::watchdog`]) ends a run whose state is no longer physical the
+//! same way, with [`RunEnd::Diverged`]. Library callers that need a finished run
+//! turn a divergence into their engine's error (e.g. `LumpedRun::completed`).
 //!
 //! What the engines share beyond the run shape lives here too: [`spring_params`],
 //! the bridge from the scenario's shear-spring section to the spring's own type.
 
 use std::sync::atomic::{AtomicBool, Ordering};
+
+pub use crate::watchdog::Divergence;
 
 use crate::scenario::{FractionalMethod, ShearSprings, X0Policy};
 use crate::spring::{FractionalScheme, FrictionParams, SpringParams, ViscousParams, X0Rule};
@@ -67,12 +72,39 @@ impl Progress {
 }
 
 /// How a run ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub enum RunEnd {
     /// Every requested step ran.
     Completed,
     /// The stop flag was raised; the steps before it are complete.
     Interrupted,
+    /// The watchdog stopped the run ([`crate::watchdog`]); the steps before the
+    /// offending one are complete.
+    Diverged(Divergence),
+}
+
+impl RunEnd {
+    /// Whether every requested step ran.
+    pub fn is_complete(&self) -> bool {
+        *self == RunEnd::Completed
+    }
+
+    /// One word for summaries and metadata: `completed`, `interrupted`, `diverged`.
+    pub fn label(&self) -> &'static str {
+        match self {
+            RunEnd::Completed => "completed",
+            RunEnd::Interrupted => "interrupted",
+            RunEnd::Diverged(_) => "diverged",
+        }
+    }
+
+    /// The divergence, if the watchdog ended the run.
+    pub fn divergence(&self) -> Option<&Divergence> {
+        match self {
+            RunEnd::Diverged(d) => Some(d),
+            _ => None,
+        }
+    }
 }
 
 /// What a caller controls while an engine runs. `RunOptions::default()` runs the

@@ -9,6 +9,7 @@
 
 pub mod analysis;
 pub mod bench;
+pub mod budget;
 pub mod channels;
 pub mod cli;
 pub mod compare;
@@ -27,3 +28,4 @@ pub mod special;
 pub mod spring;
 pub mod testbed;
 pub mod trace;
+pub mod watchdog;

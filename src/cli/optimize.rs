@@ -337,7 +337,8 @@ fn write_outputs(
         let run = lumped::simulate(
             &problem.with_spring(&p.elastic_poly),
             crate::engine::RunOptions::motion(),
-        )?;
+        )?
+        .completed()?;
         let (phase, poincare) = super::common::steady_phase_portrait(&run);
         portraits.push(
             Chart::new(

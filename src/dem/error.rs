@@ -15,6 +15,9 @@ pub enum DemError {
         /// Why, and what to do instead.
         reason: String,
     },
+    /// The divergence watchdog stopped a run ([`crate::watchdog`]).
+    #[error("{0}")]
+    Diverged(crate::watchdog::Divergence),
     /// The apertures do not fit the plate with the given pitch.
     #[error(
         "aperture plate: aperture {aperture_m:?} m does not fit pitch {pitch_m:?} m inside a \

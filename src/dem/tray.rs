@@ -10,11 +10,16 @@ use rapier3d_f64::prelude::{
 };
 
 use super::aperture::{AperturePlate, PAPER_PANEL_THICKNESS_M, side_baffles};
-use super::params::{DEFAULT_MAX_SPEED_M_S, particle_integration_parameters};
+use super::params::{
+    DEFAULT_MAX_SPEED_M_S, MAX_SUBSTEP_CONTACT_PERIODS, particle_integration_parameters,
+    substeps_resolving,
+};
 use super::{
     DemError, MaterialTag, PairwiseMaterials, ParticleBed, ParticlesConfig, ScreeningCounter,
 };
+use crate::engine::RunEnd;
 use crate::scenario::{PAPER_PANEL_SPAN_M, PAPER_PANEL_WIDTH_M, PAPER_PARTICLE_COUNT};
+use crate::watchdog::{self, Divergence};
 
 /// Standard gravity, m/s², along −y.
 pub const GRAVITY_M_S2: f64 = 9.81;
@@ -65,7 +70,69 @@ impl Default for TrayConfig {
     }
 }
 
+/// Fewest time steps per vibration period of a moving tray deck.
+pub const MIN_STEPS_PER_PERIOD: f64 = 32.0;
+
 impl TrayConfig {
+    /// Check the stepping for `particles`: a positive time step with at least
+    /// [`MIN_STEPS_PER_PERIOD`] steps per vibration period (a moving deck), and a
+    /// solver substep (`dt_s` / the default substeps) that samples the particles'
+    /// contact softness frequency at least twice per period
+    /// ([`MAX_SUBSTEP_CONTACT_PERIODS`]).
+    pub fn validate(&self, particles: &ParticlesConfig) -> Result<(), DemError> {
+        let dt = self.dt_s;
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(DemError::invalid(
+                "tray.dt_s",
+                dt,
+                "the time step must be positive",
+            ));
+        }
+        if !(self.omega_rad_s.is_finite() && self.omega_rad_s > 0.0) {
+            return Err(DemError::invalid(
+                "tray.omega_rad_s",
+                self.omega_rad_s,
+                "must be positive",
+            ));
+        }
+        let period = std::f64::consts::TAU / self.omega_rad_s;
+        if self.amplitude_m != 0.0 && period / dt < MIN_STEPS_PER_PERIOD {
+            return Err(DemError::invalid(
+                "tray.dt_s",
+                dt,
+                &format!(
+                    "gives {:.1} steps per vibration period; at least {MIN_STEPS_PER_PERIOD} are \
+                     needed (use dt_s <= {:.3e})",
+                    period / dt,
+                    period / MIN_STEPS_PER_PERIOD
+                ),
+            ));
+        }
+        if particles.count > 0 {
+            let ip = particle_integration_parameters(
+                dt,
+                particles.min_radius_m(),
+                DEFAULT_MAX_SPEED_M_S,
+            );
+            let f = ip.contact_softness.natural_frequency;
+            let n = ip.num_solver_iterations.max(1) as f64;
+            if dt / n * f > MAX_SUBSTEP_CONTACT_PERIODS * (1.0 + 1e-9) {
+                return Err(DemError::invalid(
+                    "tray.dt_s",
+                    dt,
+                    &format!(
+                        "its {n} solver substeps of {:.3e} s sample the particles' {f:.0} Hz \
+                         contacts less than twice per period ({} substeps would); use dt_s <= {:.3e}",
+                        dt / n,
+                        substeps_resolving(dt, f),
+                        MAX_SUBSTEP_CONTACT_PERIODS * n / f
+                    ),
+                ));
+            }
+        }
+        Ok(())
+    }
+
     /// The paper's 328 × 150 mm deck scaled by `√(count / 800)` in both directions, so
     /// `count` particles make a bed as deep as 800 on the paper's panel.
     pub fn for_count(count: usize) -> Self {
@@ -90,16 +157,20 @@ pub struct Tray {
     deck: RigidBodyHandle,
     config: TrayConfig,
     step: u64,
+    /// The watchdog's finding, if it stopped the tray.
+    divergence: Option<Divergence>,
 }
 
 impl Tray {
     /// Build the tray and spawn `particles` on it with `seed`; the particles' spawn
-    /// footprint is replaced by the deck's.
+    /// footprint is replaced by the deck's. A stepping that cannot resolve the
+    /// vibration or the contacts is refused ([`TrayConfig::validate`]).
     pub fn new(
         particles: &ParticlesConfig,
         config: &TrayConfig,
         seed: u64,
     ) -> Result<Self, DemError> {
+        config.validate(particles)?;
         let mut p = particles.clone();
         let (hl, hw) = (0.5 * config.length_m, 0.5 * config.width_m);
         p.spawn.x_m = [-hl, hl];
@@ -165,6 +236,7 @@ impl Tray {
             deck,
             config: config.clone(),
             step: 0,
+            divergence: None,
         })
     }
 
@@ -206,8 +278,16 @@ impl Tray {
             .fold(0.0, f64::max)
     }
 
+    /// The divergence watchdog's finding, once a step produced a particle position
+    /// that is not finite or left the tray's world
+    /// ([`watchdog::particle_world_radius_m`]).
+    pub fn divergence(&self) -> Option<&Divergence> {
+        self.divergence.as_ref()
+    }
+
     /// One step: move the deck to its position at the end of the step, step rapier
-    /// (with the pairwise hooks when needed), count passed particles.
+    /// (with the pairwise hooks when needed), count passed particles, and run the
+    /// watchdog (see [`divergence`](Self::divergence)).
     pub fn step(&mut self) {
         let t_next = (self.step + 1) as f64 * self.config.dt_s;
         let y = self.deck_y_m(t_next);
@@ -222,15 +302,43 @@ impl Tray {
             let p = self.world.bodies[h].translation();
             self.screening.observe(i, [p.x, p.y, p.z], bottom);
         }
+        if self.divergence.is_none() {
+            let bodies = &self.world.bodies;
+            let positions = self.bed.bodies.iter().enumerate().map(|(i, h)| {
+                let p = bodies[*h].translation();
+                (i, [p.x, p.y, p.z])
+            });
+            // A particle that passed an aperture or went over a wall falls freely.
+            let world = watchdog::World {
+                origin_m: [0.0; 3],
+                radius_m: watchdog::particle_world_radius_m(
+                    self.config.length_m.max(self.config.width_m),
+                    DEFAULT_MAX_SPEED_M_S,
+                    GRAVITY_M_S2,
+                ),
+                floor_y_m: bottom - WALL_HEIGHT_M,
+            };
+            self.divergence =
+                watchdog::check_positions(positions, &world, "particle", t_next, self.step)
+                    .map(|d| d.with_hint("reduce the tray's dt_s"));
+        }
     }
 
-    /// Run `n` steps, sampling the screening trace every `sample_every` steps.
-    pub fn run(&mut self, n: u64, sample_every: u64) {
+    /// Run `n` steps, sampling the screening trace every `sample_every` steps; stops
+    /// early, with [`RunEnd::Diverged`], when the watchdog finds a diverged particle.
+    pub fn run(&mut self, n: u64, sample_every: u64) -> RunEnd {
         for _ in 0..n {
+            if let Some(d) = &self.divergence {
+                return RunEnd::Diverged(d.clone());
+            }
             self.step();
             if self.step % sample_every.max(1) == 0 {
                 self.screening.sample(self.time_s());
             }
+        }
+        match &self.divergence {
+            Some(d) => RunEnd::Diverged(d.clone()),
+            None => RunEnd::Completed,
         }
     }
 }

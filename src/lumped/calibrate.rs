@@ -32,6 +32,7 @@ fn x2_at(s: &Scenario, r: f64) -> Result<f64, LumpedError> {
     let mut s = s.clone();
     s.machine.exciter.eccentricity_m = r;
     Ok(simulate(&s, crate::engine::RunOptions::motion())?
+        .completed()?
         .steady
         .x2
         .steady_mean)

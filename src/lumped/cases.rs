@@ -79,13 +79,17 @@ pub fn gamma_pct(a_a: f64, a_b: f64) -> f64 {
 
 /// Run the baseline and the three cases of §4.1.
 pub fn paper_cases(s: &Scenario) -> Result<PaperCases, LumpedError> {
-    let baseline = simulate(s, crate::engine::RunOptions::motion())?.steady;
+    let baseline = simulate(s, crate::engine::RunOptions::motion())?
+        .completed()?
+        .steady;
     let mut cases = Vec::new();
     for (name, overrides, paper_x2_mm, paper_change_pct) in case_overrides(s) {
         let mut c = s.clone();
         c.apply_overrides(&overrides)
             .map_err(|e| LumpedError::Search(e.to_string()))?;
-        let steady = simulate(&c, crate::engine::RunOptions::motion())?.steady;
+        let steady = simulate(&c, crate::engine::RunOptions::motion())?
+            .completed()?
+            .steady;
         cases.push(PaperCase {
             change_pct: gamma_pct(baseline.x2.steady_mean, steady.x2.steady_mean),
             name,

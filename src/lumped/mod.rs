@@ -38,18 +38,10 @@ pub enum LumpedError {
         /// Size of the last correction, m.
         correction_m: f64,
     },
-    /// The solution blew up.
-    #[error(
-        "the simulation diverged at t = {time_s:.6} s (x1 = {x1_m:.3e} m, x2 = {x2_m:.3e} m); check masses, stiffnesses and the excitation"
-    )]
-    Diverged {
-        /// Simulated time, s.
-        time_s: f64,
-        /// x1, m.
-        x1_m: f64,
-        /// x2, m.
-        x2_m: f64,
-    },
+    /// The solution blew up (the watchdog's finding; [`simulate`] reports it as
+    /// [`RunEnd::Diverged`] and [`LumpedRun::completed`] turns it back into this).
+    #[error("{0}")]
+    Diverged(crate::watchdog::Divergence),
     /// A search (calibration) found no answer.
     #[error("{0}")]
     Search(String),
@@ -70,8 +62,21 @@ pub struct LumpedRun {
     pub end: RunEnd,
 }
 
+impl LumpedRun {
+    /// This run if every step ran or it was stopped by its stop flag; its divergence
+    /// as [`LumpedError::Diverged`] if the watchdog ended it. For callers that use the
+    /// steady state (sweeps, calibration, optimisation).
+    pub fn completed(self) -> Result<Self, LumpedError> {
+        match self.end {
+            RunEnd::Diverged(d) => Err(LumpedError::Diverged(d)),
+            _ => Ok(self),
+        }
+    }
+}
+
 /// Simulate a validated scenario under `options` (duration, stop flag, observer, trace
-/// detail).
+/// detail). A run the watchdog stops ends with [`RunEnd::Diverged`] and the trace up
+/// to the last good step (see [`LumpedRun::completed`]).
 pub fn simulate(s: &Scenario, mut options: RunOptions) -> Result<LumpedRun, LumpedError> {
     let detail = options.detail;
     let mut model = LumpedModel::new(s)?;
@@ -109,7 +114,14 @@ pub fn simulate(s: &Scenario, mut options: RunOptions) -> Result<LumpedRun, Lump
             end = RunEnd::Interrupted;
             break;
         }
-        model.step()?;
+        match model.step() {
+            Ok(()) => {}
+            Err(LumpedError::Diverged(d)) => {
+                end = RunEnd::Diverged(d);
+                break;
+            }
+            Err(e) => return Err(e),
+        }
         record(&model, &mut trace);
         lp.tick(i + 1);
     }

@@ -27,8 +27,6 @@ use super::LumpedError;
 const BETA: f64 = 0.25;
 /// Newmark γ (average acceleration).
 const GAMMA: f64 = 0.5;
-/// Displacement magnitude, m, beyond which a run is declared diverged.
-const DIVERGED_M: f64 = 10.0;
 
 /// State of the 2-DOF machine at one instant.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -72,6 +70,9 @@ pub struct LumpedModel {
     state: State,
     forces: Forces,
     step: u64,
+    /// The watchdog's bound on |x1| and |x2|, m
+    /// ([`crate::watchdog::frame_displacement_bound_m`]).
+    bound_m: f64,
     /// (cos ωt, sin ωt) at the current step, advanced by rotation.
     phase: (f64, f64),
     /// (cos ωh, sin ωh).
@@ -112,6 +113,7 @@ impl LumpedModel {
             state: State::default(),
             forces: Forces::default(),
             step: 0,
+            bound_m: crate::watchdog::frame_displacement_bound_m(s.testbed.main_frame_size_m),
             phase: (1.0, 0.0),
             rotation: (
                 (mc.exciter.omega_rad_s * dt).cos(),
@@ -206,18 +208,34 @@ impl LumpedModel {
                 break;
             }
         }
+        let bodies = [
+            (x[0], "main frame", "x1 displacement (m)"),
+            (
+                x[1],
+                "floating frame",
+                "x2 displacement relative to the main frame (m)",
+            ),
+        ];
+        for (value, body, quantity) in bodies {
+            if let Some(d) = crate::watchdog::check_value(
+                value,
+                Some(self.bound_m),
+                body,
+                quantity,
+                t,
+                self.step + 1,
+            ) {
+                return Err(LumpedError::Diverged(d.with_hint(
+                    "check masses, stiffnesses and the excitation, or reduce the time step \
+                     (solver.steps_per_period)",
+                )));
+            }
+        }
         if !converged {
             return Err(LumpedError::NewtonFailed {
                 time_s: t,
                 iterations: self.max_iter,
                 correction_m: last_dx,
-            });
-        }
-        if !(x[0].is_finite() && x[1].is_finite()) || x[0].abs().max(x[1].abs()) > DIVERGED_M {
-            return Err(LumpedError::Diverged {
-                time_s: t,
-                x1_m: x[0],
-                x2_m: x[1],
             });
         }
         let springs = self.spring.commit(x[1]);

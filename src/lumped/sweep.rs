@@ -55,7 +55,7 @@ pub fn sweep(
         .map(|&w| {
             let mut s = base.clone();
             s.machine.exciter.omega_rad_s = w;
-            let run = simulate(&s, crate::engine::RunOptions::motion())?;
+            let run = simulate(&s, crate::engine::RunOptions::motion())?.completed()?;
             on_done();
             let st = run.steady;
             Ok(SweepPoint {

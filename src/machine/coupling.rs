@@ -80,8 +80,9 @@ pub(super) fn deck_drive(
     deck.momentum_before = contents_momentum_x(deck);
 }
 
-/// Measure the deck's forces on the frames after the step, and stop on a non-finite
-/// state.
+/// Measure the deck's forces on the frames after the step, and stop (the divergence
+/// watchdog) on a non-finite force or momentum, or a segment or particle that left the
+/// deck's world.
 pub(super) fn deck_sense(
     clock: Res<StepClock>,
     mut deck: ResMut<DeckState>,
@@ -98,12 +99,47 @@ pub(super) fn deck_sense(
     deck.force_floating_n = fb;
     deck.force_main_n = -content_force - fb;
     let t_next = clock.time_s() + dt;
-    if !(after.is_finite() && fa.is_finite() && fb.is_finite()) && slot.error.is_none() {
-        slot.error = Some(TestbedError::Diverged {
-            body: "panel deck".into(),
-            t_s: t_next,
-            step: clock.step + 1,
-        });
+    if slot.error.is_some() {
         return;
+    }
+    let step = clock.step + 1;
+    let found = [
+        (after, "panel deck", "x momentum of its contents (kg·m/s)"),
+        (fa, "panel clamp A", "x force (N)"),
+        (fb, "panel clamp B", "x force (N)"),
+    ]
+    .into_iter()
+    .find_map(|(v, body, q)| crate::watchdog::check_value(v, None, body, q, t_next, step))
+    .or_else(|| {
+        let o = deck.deck.chain.origin_m;
+        let bodies = &world.bodies;
+        let at = |(i, h): (usize, &rapier3d_f64::prelude::RigidBodyHandle)| {
+            let p = bodies[*h].translation();
+            (i, [p.x, p.y, p.z])
+        };
+        let segments = deck.deck.chain.segments.iter().enumerate().map(at);
+        let alive = &deck.alive;
+        let particles = deck
+            .deck
+            .bed
+            .bodies
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| alive[*i])
+            .map(at);
+        // Particles below the deck are removed (passed or lost) before they fall far.
+        let w = crate::watchdog::World {
+            origin_m: [o.x, o.y, o.z],
+            radius_m: deck.world_radius_m,
+            floor_y_m: f64::NEG_INFINITY,
+        };
+        crate::watchdog::check_positions(segments, &w, "panel segment", t_next, step)
+            .or_else(|| crate::watchdog::check_positions(particles, &w, "particle", t_next, step))
+    });
+    if let Some(d) = found {
+        slot.error = Some(TestbedError::Diverged(d.with_hint(
+            "reduce testbed.dt_s or raise testbed.deck_solver_substeps, or check the \
+             particles' and the panel's settings",
+        )));
     }
 }

@@ -150,6 +150,11 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
         trace: Trace::new(&DECK_CHANNELS),
         channels: None,
         screening_every: every,
+        world_radius_m: crate::watchdog::particle_world_radius_m(
+            crate::watchdog::frame_displacement_bound_m(config.main_frame_size_m),
+            DEFAULT_MAX_SPEED_M_S,
+            crate::testbed::GRAVITY_M_S2,
+        ),
     });
     let schedule = tb.schedule_mut();
     schedule.add_systems(

@@ -21,6 +21,17 @@ pub struct MachineRun {
     pub end: RunEnd,
 }
 
+impl MachineRun {
+    /// This run, or its divergence as [`TestbedError::Diverged`] if the watchdog
+    /// ended it (for callers that analyse the traces).
+    pub fn completed(self) -> Result<Self, TestbedError> {
+        match self.end {
+            RunEnd::Diverged(d) => Err(TestbedError::Diverged(d)),
+            _ => Ok(self),
+        }
+    }
+}
+
 /// Run the loaded machine of `scenario` headless under `options`.
 pub fn simulate(scenario: &Scenario, mut options: RunOptions) -> Result<MachineRun, TestbedError> {
     let mut tb = Testbed::new(scenario)?;

@@ -55,6 +55,9 @@ pub struct DeckState {
     pub(super) channels: Option<super::recording::DeckChannels>,
     /// Steps between two screening samples.
     pub(super) screening_every: u64,
+    /// The watchdog's bound on a body's distance from the deck's origin, m
+    /// ([`crate::watchdog::particle_world_radius_m`]).
+    pub(super) world_radius_m: f64,
 }
 
 /// The deck's force on the frames as the testbed's panel-element channel: a marker

@@ -145,8 +145,12 @@ impl SpringDesign {
         changed_s
             .apply_overrides(&self.changed_overrides)
             .map_err(|e| LumpedError::Search(e.to_string()))?;
-        let nominal = lumped::simulate(&nominal_s, crate::engine::RunOptions::motion())?.steady;
-        let changed = lumped::simulate(&changed_s, crate::engine::RunOptions::motion())?.steady;
+        let nominal = lumped::simulate(&nominal_s, crate::engine::RunOptions::motion())?
+            .completed()?
+            .steady;
+        let changed = lumped::simulate(&changed_s, crate::engine::RunOptions::motion())?
+            .completed()?
+            .steady;
         Ok(SpringAssessment {
             elastic_poly: poly.to_vec(),
             gamma_pct: lumped::cases::gamma_pct(nominal.x2.steady_mean, changed.x2.steady_mean),

@@ -4,12 +4,15 @@
 //! the transfer force averaged over the replicates, and the fits k_ez(n), D(n), c_dz(n)
 //! (Eqs. 14–17) of the force chosen by [`EndForce`].
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use rayon::prelude::*;
 
 use super::fit::{PolyFit, damping_coefficient};
 use super::rig::{IdentificationRig, RigRun};
 use crate::analysis::hysteresis::HysteresisSummary;
 use crate::dem::{DemError, ParticlesConfig};
+use crate::engine::{Progress, RunEnd, RunOptions};
 use crate::scenario::{IdentifyConfig, PanelChainConfig};
 
 /// Which end force the loops (and so Eq. 10's K and Eq. 12's D) use.
@@ -132,9 +135,51 @@ pub struct Identification {
     pub connected_mass_kg: Option<f64>,
     /// Panel mass, kg.
     pub panel_mass_kg: f64,
-    /// The first replicate's run of each count (traces for the loop plots).
+    /// The first replicate's run of each count (traces for the loop plots); after an
+    /// interruption or a divergence, the runs that started (the ones that did not
+    /// complete hold their trace up to their last step).
     #[serde(skip)]
     pub runs: Vec<RigRun>,
+    /// How the identification ended: completed, interrupted (the rows and fits are
+    /// those of the counts whose every run completed), or diverged (the first run the
+    /// watchdog stopped; the runs not yet started were skipped).
+    pub end: RunEnd,
+}
+
+impl Identification {
+    /// This identification, or the divergence of its first diverged run as an error.
+    pub fn completed(self) -> Result<Self, DemError> {
+        match self.end {
+            RunEnd::Diverged(d) => Err(DemError::Diverged(d)),
+            _ => Ok(self),
+        }
+    }
+}
+
+/// What [`identify_with`] reports while it runs, and how it can be stopped.
+#[derive(Default, Clone, Copy)]
+pub struct IdentifyControl<'a> {
+    /// Raised to stop every rig run between two steps.
+    pub stop: Option<&'a AtomicBool>,
+    /// Called with the number of rig steps made since its last call, by the run
+    /// that made them (from several threads).
+    pub on_steps: Option<&'a (dyn Fn(u64) + Sync)>,
+}
+
+/// The rig runs `identify` makes for `counts` with `replicates` each: (count, seed).
+/// Without particles every replicate is the same run, so a count of 0 runs once.
+pub fn jobs(counts: &[usize], replicates: u32, seed: u64) -> Vec<(usize, u64)> {
+    let reps = replicates.max(1) as u64;
+    counts
+        .iter()
+        .flat_map(|&n| (0..if n == 0 { 1 } else { reps }).map(move |r| (n, seed + r)))
+        .collect()
+}
+
+/// Rapier steps of one rig run of `cfg` (settle, ramp and drive).
+pub fn steps_per_run(cfg: &IdentifyConfig) -> u64 {
+    let drive_s = (cfg.ramp_cycles + cfg.drive_cycles) as f64 * cfg.period_s();
+    (cfg.settle_s / cfg.dt_s).round() as u64 + (drive_s / cfg.dt_s).round() as u64
 }
 
 /// The lumped panel element recommended for one particle count: k_ez(n) from the
@@ -192,31 +237,115 @@ pub fn identify(
     connected_mass_kg: Option<f64>,
     on_done: &(dyn Fn(usize) + Sync),
 ) -> Result<Identification, DemError> {
+    identify_with(
+        panel,
+        cfg,
+        particles,
+        counts,
+        seed,
+        degree,
+        force,
+        connected_mass_kg,
+        on_done,
+        IdentifyControl::default(),
+    )
+}
+
+/// [`identify`] with a stop flag and a step counter (`control`). Every rig's stepping
+/// is checked before any run starts (`rig::check_stepping`). The rig runs are
+/// independent and their results are combined in job order, so the result does not
+/// depend on the number of threads.
+#[allow(clippy::too_many_arguments)]
+pub fn identify_with(
+    panel: &PanelChainConfig,
+    cfg: &IdentifyConfig,
+    particles: &ParticlesConfig,
+    counts: &[usize],
+    seed: u64,
+    degree: usize,
+    force: EndForce,
+    connected_mass_kg: Option<f64>,
+    on_done: &(dyn Fn(usize) + Sync),
+    control: IdentifyControl,
+) -> Result<Identification, DemError> {
     let reps = cfg.replicates.max(1) as usize;
-    // Without particles every replicate is the same run: one is enough.
     let reps_of = |n: usize| if n == 0 { 1 } else { reps };
-    let jobs: Vec<(usize, u64)> = counts
-        .iter()
-        .flat_map(|&n| (0..reps_of(n) as u64).map(move |r| (n, seed + r)))
-        .collect();
-    let all: Vec<RigRun> = jobs
+    let largest = counts.iter().copied().max().unwrap_or(0);
+    super::rig::check_stepping(
+        cfg,
+        &ParticlesConfig {
+            count: largest,
+            ..particles.clone()
+        },
+    )?;
+    let jobs = jobs(counts, cfg.replicates, seed);
+    // A diverged run skips the runs that have not started yet.
+    let halted = AtomicBool::new(false);
+    let stopped = || {
+        halted.load(Ordering::Relaxed) || control.stop.is_some_and(|s| s.load(Ordering::Relaxed))
+    };
+    let all: Vec<Option<RigRun>> = jobs
         .par_iter()
         .map(|&(n, seed)| {
+            if stopped() {
+                return Ok(None);
+            }
             let p = ParticlesConfig {
                 count: n,
                 ..particles.clone()
             };
-            let run = IdentificationRig::new(panel, cfg, &p, seed)?.run();
-            on_done(n);
-            Ok(run)
+            let rig = IdentificationRig::new(panel, cfg, &p, seed)?;
+            let mut last = 0u64;
+            let mut observe = |pr: &Progress| {
+                if let Some(f) = control.on_steps {
+                    f(pr.step - last);
+                    last = pr.step;
+                }
+            };
+            let mut options = RunOptions::default().with_observer(&mut observe);
+            options.stop = control.stop;
+            let run = rig.run_with(options);
+            if matches!(run.end, RunEnd::Diverged(_)) {
+                halted.store(true, Ordering::Relaxed);
+            }
+            if run.end == RunEnd::Completed {
+                on_done(n);
+            }
+            Ok(Some(run))
         })
         .collect::<Result<_, DemError>>()?;
-    let mut groups: Vec<&[RigRun]> = Vec::with_capacity(counts.len());
+    let end = all
+        .iter()
+        .flatten()
+        .find_map(|r| r.end.divergence().cloned())
+        .map(RunEnd::Diverged)
+        .unwrap_or_else(|| {
+            if all
+                .iter()
+                .all(|r| r.as_ref().is_some_and(|r| r.end == RunEnd::Completed))
+            {
+                RunEnd::Completed
+            } else {
+                RunEnd::Interrupted
+            }
+        });
+    // The counts whose every run completed make the rows and the fits.
+    let mut groups: Vec<&[Option<RigRun>]> = Vec::with_capacity(counts.len());
     let mut start = 0;
     for &n in counts {
         groups.push(&all[start..start + reps_of(n)]);
         start += reps_of(n);
     }
+    let firsts: Vec<RigRun> = groups.iter().filter_map(|g| g[0].clone()).collect();
+    let complete: Vec<Vec<RigRun>> = groups
+        .iter()
+        .filter(|g| {
+            g.iter()
+                .all(|r| r.as_ref().is_some_and(|r| r.end == RunEnd::Completed))
+        })
+        .map(|g| g.iter().flatten().cloned().collect())
+        .collect();
+    let groups: Vec<&[RigRun]> = complete.iter().map(|g| g.as_slice()).collect();
     let chosen = |r: &RigRun| match force {
         EndForce::Transfer => LoopFigures::from(&r.transfer_summary),
         EndForce::DrivingPoint => LoopFigures::from(&r.summary),
@@ -233,8 +362,14 @@ pub fn identify(
         .iter()
         .map(|g| mean_of(g, &chosen).loss_factor)
         .collect();
-    let stiffness_fit = PolyFit::fit(&n, &k, degree);
-    let loss_factor_fit = PolyFit::fit(&n, &d, degree);
+    let (stiffness_fit, loss_factor_fit) = if groups.is_empty() {
+        let none = PolyFit {
+            coefficients: vec![f64::NAN],
+        };
+        (none.clone(), none)
+    } else {
+        (PolyFit::fit(&n, &k, degree), PolyFit::fit(&n, &d, degree))
+    };
     let bare = groups
         .iter()
         .find(|g| g[0].particles == 0)
@@ -287,20 +422,7 @@ pub fn identify(
             }
         })
         .collect();
-    let firsts: Vec<usize> = counts
-        .iter()
-        .scan(0, |at, &n| {
-            let i = *at;
-            *at += reps_of(n);
-            Some(i)
-        })
-        .collect();
-    let runs: Vec<RigRun> = all
-        .into_iter()
-        .enumerate()
-        .filter(|(i, _)| firsts.contains(i))
-        .map(|(_, r)| r)
-        .collect();
+    let runs = firsts;
     Ok(Identification {
         force,
         rows,
@@ -309,5 +431,6 @@ pub fn identify(
         connected_mass_kg,
         panel_mass_kg: runs.first().map(|r| r.panel_mass_kg).unwrap_or(0.0),
         runs,
+        end,
     })
 }

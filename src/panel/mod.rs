@@ -30,7 +30,10 @@ pub use crate::scenario::{IdentifyConfig, POLYURETHANE_DENSITY_KG_M3, PanelChain
 pub use chain::{End, PanelChain};
 pub use deck::PanelDeck;
 pub use fit::PolyFit;
-pub use identify::{EndForce, Identification, IdentifyRow, LoopFigures, Recommendation, identify};
+pub use identify::{
+    EndForce, Identification, IdentifyControl, IdentifyRow, LoopFigures, Recommendation, identify,
+    identify_with,
+};
 pub use rig::{IdentificationRig, RigRun};
 pub use tension::LinkLaw;
 

@@ -32,7 +32,7 @@ pub use particles::{
 };
 pub use ron_text::{RonSyntax, parse_ron};
 pub use solver::{AmplitudeConvention, Analysis, Solver};
-pub use testbed::{DEFAULT_STEPS_PER_PERIOD, TestbedConfig};
+pub use testbed::{DEFAULT_STEPS_PER_PERIOD, MIN_TESTBED_STEPS_PER_PERIOD, TestbedConfig};
 
 use std::path::{Path, PathBuf};
 

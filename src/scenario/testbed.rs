@@ -10,6 +10,12 @@ use serde::{Deserialize, Serialize};
 /// its phase error (about ω·dt/2) is below 0.2°.
 pub const DEFAULT_STEPS_PER_PERIOD: u32 = 2048;
 
+/// Fewest time steps per excitation period the testbed accepts, from
+/// `testbed.steps_per_period` or `testbed.dt_s` alike: the explicit force update's
+/// phase error is about ω·dt/2, 2.8° at 64 steps (1.8 steps per period, dt 0.05 s at
+/// 70 rad/s, grows the frames to metres).
+pub const MIN_TESTBED_STEPS_PER_PERIOD: u32 = 64;
+
 /// Testbed settings, the `testbed` field of a scenario. Every field has a default.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
@@ -104,11 +110,28 @@ impl TestbedConfig {
         if !(dt.is_finite() && dt > 0.0) {
             return Err(v("testbed.dt_s", dt, "the time step must be positive"));
         }
-        if self.dt_s.is_none() && self.steps_per_period < 64 {
+        let min = MIN_TESTBED_STEPS_PER_PERIOD as f64;
+        if self.dt_s.is_none() && (self.steps_per_period as f64) < min {
             return Err(v(
                 "testbed.steps_per_period",
                 self.steps_per_period as f64,
-                "the explicit force update needs at least 64 steps per excitation period",
+                &format!(
+                    "the explicit force update needs at least {MIN_TESTBED_STEPS_PER_PERIOD} steps per \
+                     excitation period (set testbed.steps_per_period={MIN_TESTBED_STEPS_PER_PERIOD} or more)"
+                ),
+            ));
+        }
+        let period = std::f64::consts::TAU / omega_rad_s;
+        if self.dt_s.is_some() && period / dt < min * (1.0 - 1e-9) {
+            return Err(v(
+                "testbed.dt_s",
+                dt,
+                &format!(
+                    "gives {:.1} steps per excitation period of {period:.4e} s; the explicit \
+                     force update needs at least {MIN_TESTBED_STEPS_PER_PERIOD} (use testbed.dt_s <= {:.3e})",
+                    period / dt,
+                    period / min
+                ),
             ));
         }
         if !self.x_only {

@@ -31,16 +31,14 @@ pub enum TestbedError {
     /// Writing the recording failed.
     #[error(transparent)]
     Record(#[from] RecordError),
-    /// A frame's state became non-finite (the integration blew up).
-    #[error("the {body} state is not finite at t = {t_s:.6} s (step {step}); reduce testbed.dt_s")]
-    Diverged {
-        /// Which body.
-        body: String,
-        /// Simulation time.
-        t_s: f64,
-        /// Step index.
-        step: u64,
-    },
+    /// The divergence watchdog stopped the run ([`crate::watchdog`]): a state that is
+    /// not finite or a frame beyond its displacement bound. [`Testbed::run`] reports
+    /// it as [`RunEnd::Diverged`](crate::engine::RunEnd::Diverged);
+    /// `TestbedRun::completed` turns it back into this error.
+    ///
+    /// [`Testbed::run`]: super::Testbed::run
+    #[error("{0}")]
+    Diverged(crate::watchdog::Divergence),
 }
 
 impl TestbedError {

@@ -54,7 +54,7 @@ pub mod systems;
 mod world;
 
 pub use crate::engine::RunEnd;
-pub use crate::scenario::{DEFAULT_STEPS_PER_PERIOD, TestbedConfig};
+pub use crate::scenario::{DEFAULT_STEPS_PER_PERIOD, MIN_TESTBED_STEPS_PER_PERIOD, TestbedConfig};
 pub use bench::bench_figures;
 pub use error::TestbedError;
 pub use systems::StepSet;

@@ -32,6 +32,14 @@ impl StepClock {
     }
 }
 
+/// The divergence watchdog's bound on every frame's x displacement from rest, m
+/// ([`crate::watchdog::frame_displacement_bound_m`]).
+#[derive(Resource, Debug, Clone, Copy, PartialEq)]
+pub struct WatchdogBounds {
+    /// Largest |x| of a frame, m.
+    pub frame_displacement_m: f64,
+}
+
 /// The trace kept in memory: every `every`-th step's sample at t_n (the state and
 /// the forces applied at t_n).
 #[derive(Resource, Debug)]

@@ -24,7 +24,7 @@ use rapier3d_f64::prelude::Vector;
 use super::TestbedError;
 use super::channels;
 use super::components::*;
-use super::resources::{Physics, RecordingSlot, StepClock, TraceSink};
+use super::resources::{Physics, RecordingSlot, StepClock, TraceSink, WatchdogBounds};
 use crate::spring::SpringForce;
 
 /// The phases of one step of the testbed's schedule, run in this order.
@@ -141,10 +141,12 @@ pub fn physics_step(mut phys: ResMut<Physics>) {
     phys.0.step();
 }
 
-/// Measure every body after the step (time t_{n+1}); a non-finite state is an error.
+/// Measure every body after the step (time t_{n+1}); a non-finite state or a frame
+/// beyond the watchdog's displacement bound stops the run.
 pub fn sensors(
     clock: Res<StepClock>,
     phys: Res<Physics>,
+    bounds: Res<WatchdogBounds>,
     mut q: Query<(&BodyLink, &FrameRole, &Kinematics, &mut Measured)>,
     mut slot: NonSendMut<RecordingSlot>,
 ) {
@@ -161,12 +163,26 @@ pub fn sensors(
             position_m: p,
             rotation: *rb.rotation(),
         };
-        if !(m.0.x_m.is_finite() && m.0.v_m_s.is_finite()) && slot.error.is_none() {
-            slot.error = Some(TestbedError::Diverged {
-                body: role.name().to_string(),
-                t_s: clock.time_s() + clock.dt_s,
-                step: clock.step + 1,
-            });
+        if slot.error.is_some() {
+            continue;
+        }
+        let (t, step) = (clock.time_s() + clock.dt_s, clock.step + 1);
+        let found = crate::watchdog::check_value(
+            m.0.x_m,
+            Some(bounds.frame_displacement_m),
+            role.name(),
+            "x displacement from rest (m)",
+            t,
+            step,
+        )
+        .or_else(|| {
+            crate::watchdog::check_value(m.0.v_m_s, None, role.name(), "x velocity (m/s)", t, step)
+        });
+        if let Some(d) = found {
+            slot.error = Some(TestbedError::Diverged(d.with_hint(
+                "reduce testbed.dt_s (or raise testbed.steps_per_period), or check the \
+                 masses, stiffnesses and the excitation",
+            )));
         }
     }
 }

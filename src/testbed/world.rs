@@ -9,7 +9,7 @@ use rapier3d_f64::prelude::{
 
 use super::components::*;
 use super::recording::TestbedRecording;
-use super::resources::{Physics, RecordingSlot, StepClock, TraceSink};
+use super::resources::{Physics, RecordingSlot, StepClock, TraceSink, WatchdogBounds};
 use super::{TestbedConfig, TestbedError, systems};
 use crate::channels;
 use crate::engine::{RunEnd, RunOptions};
@@ -119,6 +119,11 @@ impl Testbed {
         let mut world = World::new();
         world.insert_resource(Physics(pw));
         world.insert_resource(StepClock { step: 0, dt_s: dt });
+        world.insert_resource(WatchdogBounds {
+            frame_displacement_m: crate::watchdog::frame_displacement_bound_m(
+                config.main_frame_size_m,
+            ),
+        });
         world.insert_resource(TraceSink {
             trace: Trace::new(&channels::ALL),
             every: config.trace_decimation(omega),
@@ -331,7 +336,9 @@ impl Testbed {
 
     /// Run for the options' duration (the scenario's `solver.duration_s` when unset),
     /// reporting progress to its observer, and stop early (cleanly, between steps)
-    /// when its stop flag is raised.
+    /// when its stop flag is raised ([`RunEnd::Interrupted`]) or the divergence
+    /// watchdog finds a state that is not physical ([`RunEnd::Diverged`]); the trace
+    /// and the recording are complete up to the last good step either way.
     pub fn run(&mut self, options: &mut RunOptions) -> Result<RunEnd, TestbedError> {
         let steps = self.steps_for(options);
         let sink = &mut *self.world.resource_mut::<TraceSink>();
@@ -342,7 +349,11 @@ impl Testbed {
             if lp.stopped() {
                 return Ok(RunEnd::Interrupted);
             }
-            self.step()?;
+            match self.step() {
+                Ok(()) => {}
+                Err(TestbedError::Diverged(d)) => return Ok(RunEnd::Diverged(d)),
+                Err(e) => return Err(e),
+            }
             lp.tick(i + 1);
         }
         Ok(RunEnd::Completed)
@@ -366,6 +377,17 @@ pub struct TestbedRun {
     pub trace: Trace,
     /// Whether every step ran.
     pub end: RunEnd,
+}
+
+impl TestbedRun {
+    /// This run, or its divergence as [`TestbedError::Diverged`] if the watchdog
+    /// ended it (for callers that analyse the trace).
+    pub fn completed(self) -> Result<Self, TestbedError> {
+        match self.end {
+            RunEnd::Diverged(d) => Err(TestbedError::Diverged(d)),
+            _ => Ok(self),
+        }
+    }
 }
 
 /// Run `scenario`'s frames world headless under `options`.
