@@ -230,6 +230,8 @@ pub struct Estimate {
     pub steps_knob: Knob,
     /// What sets the number of runs.
     pub runs_knob: Knob,
+    /// The command's override of the step, run and CPU limits (`--force`).
+    pub force_flag: &'static str,
 }
 
 impl Estimate {
@@ -248,28 +250,39 @@ impl Estimate {
             memory_knob: Knob::new("the run's size", 1.0),
             steps_knob: Knob::new("the simulated duration", 1.0),
             runs_knob: Knob::new("the number of runs", 1.0),
+            force_flag: "--force",
         }
     }
 
     /// Check against `limits`: memory always, the output bytes against the free space
-    /// of `out_dir` (when given), steps, runs and CPU time unless `force`.
+    /// of `out_dir` (when given), steps, runs and CPU time unless `force`. Of the
+    /// limits exceeded, the line names the one that needs the largest cut (so the
+    /// value it suggests passes every limit of the same knob), and offers the override
+    /// only when no hard limit (memory, disk) is exceeded.
     pub fn check(
         &self,
         limits: &Limits,
         force: bool,
         out_dir: Option<&Path>,
     ) -> Result<(), Refusal> {
-        let refuse = |reason: String| Err(Refusal(format!("{}: {reason}", self.what)));
+        // (allowed / estimated, hard, reason, advice)
+        let mut over: Vec<(f64, bool, String, String)> = Vec::new();
+        let ratio = |est: f64, lim: f64| lim / est.max(f64::MIN_POSITIVE);
         if self.memory_bytes > limits.memory_bytes {
-            return refuse(format!(
-                "needs an estimated {} of memory ({}), more than half of this machine's {}; {}",
-                bytes(self.memory_bytes),
-                self.describe(),
-                bytes(limits.machine_memory_bytes),
-                self.memory_knob.advice(
-                    (self.memory_bytes - BASE_BYTES.min(self.memory_bytes)) as f64,
-                    limits.memory_bytes.saturating_sub(BASE_BYTES) as f64
-                )
+            let (est, lim) = (
+                self.memory_bytes.saturating_sub(BASE_BYTES) as f64,
+                limits.memory_bytes.saturating_sub(BASE_BYTES) as f64,
+            );
+            over.push((
+                ratio(est, lim),
+                true,
+                format!(
+                    "needs an estimated {} of memory ({}), more than half of this machine's {}",
+                    bytes(self.memory_bytes),
+                    self.describe(),
+                    bytes(limits.machine_memory_bytes)
+                ),
+                self.memory_knob.advice(est, lim),
             ));
         }
         if let Some(dir) = out_dir
@@ -277,48 +290,71 @@ impl Estimate {
             && let Some(free) = free_disk_bytes(dir)
             && self.output_bytes > free
         {
-            return refuse(format!(
-                "would write an estimated {} to {}, which has {} free; {}",
-                bytes(self.output_bytes),
-                dir.display(),
-                bytes(free),
+            over.push((
+                ratio(self.output_bytes as f64, free as f64),
+                true,
+                format!(
+                    "would write an estimated {} to {}, which has {} free",
+                    bytes(self.output_bytes),
+                    dir.display(),
+                    bytes(free)
+                ),
                 self.steps_knob
-                    .advice(self.output_bytes as f64, free as f64)
+                    .advice(self.output_bytes as f64, free as f64),
             ));
         }
-        if force {
+        if !force && self.steps_per_run > limits.max_steps_per_run {
+            let (est, lim) = (self.steps_per_run as f64, limits.max_steps_per_run as f64);
+            over.push((
+                ratio(est, lim),
+                false,
+                format!(
+                    "a run of {} steps ({}) is more than the {} allowed",
+                    self.steps_per_run,
+                    self.describe(),
+                    limits.max_steps_per_run
+                ),
+                self.steps_knob.advice(est, lim),
+            ));
+        }
+        if !force && self.runs > limits.max_runs {
+            let (est, lim) = (self.runs as f64, limits.max_runs as f64);
+            over.push((
+                ratio(est, lim),
+                false,
+                format!(
+                    "{} runs ({}) are more than the {} allowed",
+                    self.runs,
+                    self.describe(),
+                    limits.max_runs
+                ),
+                self.runs_knob.advice(est, lim),
+            ));
+        }
+        if !force && self.cpu_s > limits.max_cpu_s {
+            over.push((
+                ratio(self.cpu_s, limits.max_cpu_s),
+                false,
+                format!(
+                    "needs an estimated {} of CPU time ({}), more than the {} allowed",
+                    duration(self.cpu_s),
+                    self.describe(),
+                    duration(limits.max_cpu_s)
+                ),
+                self.steps_knob.advice(self.cpu_s, limits.max_cpu_s),
+            ));
+        }
+        let hard = over.iter().any(|o| o.1);
+        let Some((_, _, reason, advice)) = over.into_iter().min_by(|a, b| a.0.total_cmp(&b.0))
+        else {
             return Ok(());
-        }
-        if self.steps_per_run > limits.max_steps_per_run {
-            return refuse(format!(
-                "a run of {} steps ({}) is more than the {} allowed; {}, or pass --force",
-                self.steps_per_run,
-                self.describe(),
-                limits.max_steps_per_run,
-                self.steps_knob
-                    .advice(self.steps_per_run as f64, limits.max_steps_per_run as f64)
-            ));
-        }
-        if self.runs > limits.max_runs {
-            return refuse(format!(
-                "{} runs ({}) are more than the {} allowed; {}, or pass --force",
-                self.runs,
-                self.describe(),
-                limits.max_runs,
-                self.runs_knob
-                    .advice(self.runs as f64, limits.max_runs as f64)
-            ));
-        }
-        if self.cpu_s > limits.max_cpu_s {
-            return refuse(format!(
-                "needs an estimated {} of CPU time ({}), more than the {} allowed; {}, or pass --force",
-                duration(self.cpu_s),
-                self.describe(),
-                duration(limits.max_cpu_s),
-                self.steps_knob.advice(self.cpu_s, limits.max_cpu_s)
-            ));
-        }
-        Ok(())
+        };
+        let force = if hard {
+            String::new()
+        } else {
+            format!(", or pass {}", self.force_flag)
+        };
+        Err(Refusal(format!("{}: {reason}; {advice}{force}", self.what)))
     }
 
     /// The estimate in a few words: runs, steps, particles, trace, output, CPU time.
@@ -389,6 +425,246 @@ pub fn duration(s: f64) -> String {
 /// Bytes of `rows` trace rows of `values` values each (time included by the caller).
 pub fn trace_bytes(rows: u64, values: u64) -> u64 {
     rows.saturating_mul(values).saturating_mul(VALUE_BYTES)
+}
+
+// ---------------------------------------------------------------------------------
+// Estimates of the engines' runs.
+
+use crate::engine::Detail;
+use crate::scenario::{FractionalMethod, Scenario};
+
+/// Lumped steps of a run of `s` over `duration_s`.
+pub fn lumped_steps(s: &Scenario, duration_s: f64) -> u64 {
+    (duration_s / s.dt_s()).round().max(0.0) as u64
+}
+
+/// CPU time of one lumped run of `steps` steps of `s`, s.
+fn lumped_cpu_s(s: &Scenario, steps: u64) -> f64 {
+    let full = s.machine.shear_springs.viscous.enabled
+        && s.machine.shear_springs.viscous.method == FractionalMethod::GrunwaldLetnikov;
+    let n = steps as f64;
+    n * LUMPED_STEP_S
+        + if full {
+            0.5 * n * n * LUMPED_FULL_TERM_S
+        } else {
+            0.0
+        }
+}
+
+/// One lumped run of `s` over `duration_s` keeping `detail` in memory; with `files`,
+/// the outputs of `flipflow lumped` (trace CSV and MCAP, two PNGs).
+pub fn lumped_run(s: &Scenario, duration_s: f64, detail: Detail, files: bool) -> Estimate {
+    let steps = lumped_steps(s, duration_s);
+    let rows = steps + 1;
+    let channels = match detail {
+        Detail::Full => crate::channels::ALL.len(),
+        Detail::Motion => crate::channels::MOTION.len(),
+    } as u64;
+    let mut e = Estimate::new(&s.origin());
+    e.steps_per_run = steps;
+    e.steps_total = steps;
+    e.trace_rows = rows;
+    // The trace, the full fractional memory's history, and with files the charts'
+    // points (x1, x2 against time and the phase portrait: three (x, y) series).
+    let history = trace_bytes(rows, 1);
+    let charts = if files { trace_bytes(rows, 6) } else { 0 };
+    e.memory_bytes = BASE_BYTES
+        .saturating_add(trace_bytes(rows, channels + 1))
+        .saturating_add(history)
+        .saturating_add(charts);
+    if files {
+        e.output_bytes = rows
+            .saturating_mul(channels + 1)
+            .saturating_mul(CSV_VALUE_BYTES + RECORDED_FIELD_BYTES);
+    }
+    e.cpu_s = lumped_cpu_s(s, steps);
+    let knob = Knob::new("solver.duration_s", duration_s).or("or solver.steps_per_period");
+    e.memory_knob = knob.clone();
+    e.steps_knob = knob;
+    e
+}
+
+/// `runs` lumped runs of `s` (or of scenarios like it) keeping `detail`, `threads` at
+/// a time, each over the scenario's duration; `runs_knob` sets the number of runs.
+pub fn lumped_runs(
+    s: &Scenario,
+    runs: u64,
+    threads: u64,
+    detail: Detail,
+    runs_knob: Knob,
+) -> Estimate {
+    let one = lumped_run(s, s.solver.duration_s, detail, false);
+    let mut e = one.clone();
+    e.runs = runs;
+    e.steps_total = one.steps_total.saturating_mul(runs);
+    e.memory_bytes = BASE_BYTES.saturating_add(
+        (one.memory_bytes - BASE_BYTES).saturating_mul(threads.clamp(1, runs.max(1))),
+    );
+    e.cpu_s = one.cpu_s * runs as f64;
+    e.runs_knob = runs_knob;
+    e
+}
+
+/// A sweep of `s` at `points` frequencies evenly spaced from `from_rad_s` to
+/// `to_rad_s`, once per curve of `curves`, `threads` points at a time (the frequency
+/// list is not built: 1e8 points are estimated, not allocated).
+pub fn sweep(
+    s: &Scenario,
+    from_rad_s: f64,
+    to_rad_s: f64,
+    points: u64,
+    curves: u64,
+    threads: u64,
+) -> Estimate {
+    let runs = points.saturating_mul(curves);
+    // With steps_per_period fixed, a run's steps grow with ω: the mean ω sets the
+    // total, the largest ω the longest run.
+    let at = |w: f64| {
+        let mut t = s.clone();
+        t.machine.exciter.omega_rad_s = w;
+        lumped_steps(&t, t.solver.duration_s)
+    };
+    let longest = at(from_rad_s).max(at(to_rad_s));
+    let mean = (at(from_rad_s) + at(to_rad_s)) / 2;
+    let mut longest_s = s.clone();
+    longest_s.machine.exciter.omega_rad_s = from_rad_s.max(to_rad_s);
+    let mut e = lumped_runs(
+        &longest_s,
+        runs,
+        threads,
+        Detail::Motion,
+        Knob::new("POINTS of --omega", points as f64)
+            .integer()
+            .or("or give --vary fewer values"),
+    );
+    e.steps_per_run = longest;
+    e.steps_total = mean.saturating_mul(runs);
+    e.cpu_s = lumped_cpu_s(s, mean) * runs as f64;
+    // One result row per point, in memory and in the CSV.
+    e.memory_bytes = e.memory_bytes.saturating_add(runs.saturating_mul(256));
+    e.output_bytes = runs.saturating_mul(128);
+    e.memory_knob = e.runs_knob.clone();
+    e
+}
+
+/// One run of the testbed world of `s` (frames, and the loaded deck with a panel
+/// chain) over `duration_s`, recorded to MCAP when `recording`.
+pub fn testbed_run(s: &Scenario, duration_s: f64, recording: bool) -> Estimate {
+    let tb = &s.testbed;
+    let omega = s.machine.exciter.omega_rad_s;
+    let dt = tb.dt_s(omega);
+    let steps = crate::testbed::steps_for(duration_s, dt);
+    let loaded = s.panel_chain.is_some();
+    let n = if loaded { s.particles.count as u64 } else { 0 };
+    let segments = s.panel_chain.as_ref().map_or(0, |p| p.segments as u64);
+    let rows = steps / tb.trace_decimation(omega) + 1;
+    let values = crate::channels::ALL.len() as u64
+        + 1
+        + if loaded {
+            crate::machine::DECK_CHANNELS.len() as u64 + 1
+        } else {
+            0
+        };
+    let mut e = Estimate::new(&s.origin());
+    e.steps_per_run = steps;
+    e.steps_total = steps;
+    e.particles = n;
+    e.trace_rows = rows;
+    // The trace grows as it goes (up to twice its length in capacity).
+    e.memory_bytes = BASE_BYTES
+        .saturating_add(trace_bytes(rows, values).saturating_mul(2))
+        .saturating_add(n.saturating_mul(PARTICLE_BYTES));
+    if recording {
+        let numeric = steps / tb.decimation(tb.numeric_rate_hz, dt) + 1;
+        let display = steps / tb.decimation(tb.display_rate_hz, dt) + 1;
+        let fields = values - 1;
+        e.output_bytes =
+            numeric
+                .saturating_mul(fields * RECORDED_FIELD_BYTES)
+                .saturating_add(display.saturating_mul(
+                    RECORDED_SCENE_BYTES + (n + segments) * RECORDED_PARTICLE_BYTES,
+                ));
+    }
+    let per_step = if loaded {
+        DECK_STEP_S + n as f64 * DECK_PARTICLE_STEP_S
+    } else {
+        TESTBED_STEP_S
+    };
+    e.cpu_s = steps as f64 * per_step;
+    let steps_knob = Knob::new("--duration", duration_s).or(if tb.dt_s.is_some() {
+        "(or solver.duration_s), or raise testbed.dt_s"
+    } else {
+        "(or solver.duration_s), or machine.exciter.omega_rad_s or testbed.steps_per_period"
+    });
+    e.memory_knob = if n.saturating_mul(PARTICLE_BYTES) > trace_bytes(rows, values) {
+        Knob::new("particles.count", n as f64).integer()
+    } else {
+        steps_knob.clone()
+    };
+    e.steps_knob = steps_knob;
+    e
+}
+
+/// The rig runs of `flipflow identify` for `counts` with the rig `cfg`, `threads` at
+/// a time.
+pub fn identify_runs(
+    s: &Scenario,
+    cfg: &crate::panel::IdentifyConfig,
+    counts: &[usize],
+    threads: u64,
+) -> Estimate {
+    let jobs = crate::panel::identify::jobs(counts, cfg.replicates, 0);
+    let steps = crate::panel::identify::steps_per_run(cfg);
+    let largest = counts.iter().copied().max().unwrap_or(0) as u64;
+    let per_sample =
+        ((cfg.period_s() / cfg.dt_s / cfg.samples_per_period as f64).round() as u64).max(1);
+    let rows = steps / per_sample + 1;
+    let mut e = Estimate::new(&s.origin());
+    e.runs = jobs.len() as u64;
+    e.steps_per_run = steps;
+    e.steps_total = steps.saturating_mul(e.runs);
+    e.particles = largest;
+    e.trace_rows = rows;
+    let at_once = threads.clamp(1, e.runs.max(1));
+    e.memory_bytes = BASE_BYTES.saturating_add(
+        (largest.saturating_mul(PARTICLE_BYTES) + trace_bytes(rows, 7)).saturating_mul(at_once),
+    );
+    e.output_bytes = (jobs.len() as u64).saturating_mul(rows * 7 * CSV_VALUE_BYTES);
+    let substeps = cfg.solver_iterations as f64;
+    e.cpu_s = jobs
+        .iter()
+        .map(|&(n, _)| steps as f64 * (RIG_STEP_S + n as f64 * substeps * RIG_PARTICLE_SUBSTEP_S))
+        .sum();
+    e.memory_knob = Knob::new("the largest count of --particles", largest as f64).integer();
+    e.steps_knob = Knob::new("identify.drive_cycles", cfg.drive_cycles as f64)
+        .integer()
+        .or("or identify.settle_s, or raise identify.dt_s");
+    e.runs_knob = Knob::new("--replicates", cfg.replicates as f64)
+        .integer()
+        .or("or give --particles fewer counts");
+    e
+}
+
+/// Memory to read and fit the material test files `inputs` (`size × 32`: parsed
+/// values, residuals and Jacobians of every model).
+pub fn fit_inputs(inputs: &[&Path]) -> Estimate {
+    let total: u64 = inputs
+        .iter()
+        .filter_map(|p| std::fs::metadata(p).ok())
+        .map(|m| m.len())
+        .sum();
+    let mut e = Estimate::new(
+        &inputs
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", "),
+    );
+    e.memory_bytes = BASE_BYTES.saturating_add(total.saturating_mul(32));
+    e.memory_knob = Knob::new("the input files' size in bytes", total as f64)
+        .integer()
+        .or("(thin the test data)");
+    e
 }
 
 #[cfg(test)]

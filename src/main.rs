@@ -59,6 +59,11 @@ fn main() {
         Command::Identify(a) => flipflow::cli::identify::run(a),
     };
     if let Err(e) = result {
+        // A run that stopped early (signal, divergence) exits with its own status.
+        if let Some(s) = e.downcast_ref::<flipflow::cli::ending::Stopped>() {
+            eprintln!("{s}");
+            std::process::exit(s.code);
+        }
         eprintln!("error: {e:#}");
         std::process::exit(1);
     }

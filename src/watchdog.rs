@@ -79,7 +79,7 @@ impl fmt::Display for Divergence {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(
             f,
-            "the run diverged at t = {:.6} s (step {}): {} {} = {:e}",
+            "the run diverged at t = {:.6} s (step {}): {} {} = {:.4e}",
             self.time_s, self.step, self.body, self.quantity, self.value
         )?;
         match self.bound {
@@ -194,7 +194,7 @@ mod tests {
             "step 42",
             "main frame",
             "x displacement (m)",
-            "1.2e1",
+            "1.2000e1",
             "3.2e0",
             "reduce testbed.dt_s",
         ] {

@@ -37,6 +37,14 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         ("panel", || Ok(crate::panel::bench_figures())),
         ("machine", crate::machine::bench_figures),
     ];
+    // The largest workload: the loaded machine's 12 800 particles with --full.
+    let mut estimate = crate::budget::Estimate::new("flipflow bench");
+    if args.full {
+        estimate.particles = 12_800;
+        estimate.memory_bytes += estimate.particles * crate::budget::PARTICLE_BYTES;
+        estimate.memory_knob = crate::budget::Knob::new("the benchmark groups (--only)", 1.0);
+    }
+    super::common::check_budget(&estimate, false, None)?;
     let groups: Vec<Group> = if args.full {
         groups.into_iter().chain(long).collect()
     } else {

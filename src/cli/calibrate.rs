@@ -17,11 +17,22 @@ pub struct CalibrateArgs {
     /// Print the result as JSON.
     #[arg(long)]
     json: bool,
+    /// Run even beyond the step and CPU-time limits (not the memory one).
+    #[arg(long)]
+    force: bool,
 }
 
 /// Run the command.
 pub fn run(args: CalibrateArgs) -> anyhow::Result<()> {
     let s = args.scenario.load()?;
+    let estimate = crate::budget::lumped_runs(
+        &s,
+        crate::lumped::calibrate::MAX_ITERATIONS as u64,
+        1,
+        crate::engine::Detail::Motion,
+        crate::budget::Knob::new("solver.duration_s", s.solver.duration_s),
+    );
+    super::common::check_budget(&estimate, args.force, None)?;
     let c = calibrate_eccentricity(&s, args.target_x2_mm * 1e-3)?;
     if args.json {
         return print_json(&c);

@@ -118,3 +118,15 @@ pub fn print_screening(
         ),
     }
 }
+
+/// Check `estimate` against this machine's limits (`crate::budget`); `out` is the
+/// folder the command writes to (its free space is checked).
+pub fn check_budget(
+    estimate: &crate::budget::Estimate,
+    force: bool,
+    out: Option<&std::path::Path>,
+) -> anyhow::Result<()> {
+    estimate
+        .check(&crate::budget::Limits::of_this_machine(), force, out)
+        .map_err(anyhow::Error::from)
+}

@@ -5,8 +5,11 @@
 use anyhow::{Context, bail};
 use clap::Args;
 
-use crate::cli::common::{ScenarioArgs, print_json};
+use crate::cli::common::{ScenarioArgs, check_budget, print_json};
+use crate::cli::{ending, signals};
 use crate::compare::{self, Comparison, SignalComparison};
+use crate::engine::{Detail, RunEnd, RunOptions};
+use crate::testbed::{self, TestbedError};
 
 /// Arguments of `flipflow compare`.
 #[derive(Debug, Args)]
@@ -27,6 +30,9 @@ pub struct CompareArgs {
     /// recordings/<scenario name>/).
     #[arg(long, value_name = "DIR")]
     pub out: Option<std::path::PathBuf>,
+    /// Run even beyond the step and CPU-time limits (not the memory and disk ones).
+    #[arg(long)]
+    pub force: bool,
 }
 
 fn row(name: &str, s: &SignalComparison) {
@@ -55,15 +61,30 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         }
     }
     let scenario = args.scenario.load()?;
-    let c = if scenario.panel_chain.is_some() {
-        let dir = args
-            .out
-            .clone()
-            .unwrap_or_else(|| std::path::PathBuf::from("recordings").join(&scenario.name));
-        compare_loaded(&scenario, args.json, &dir)?
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| std::path::PathBuf::from("recordings").join(&scenario.name));
+    let loaded = scenario.panel_chain.is_some();
+    // Both engines' runs, one after the other.
+    let duration = scenario.solver.duration_s;
+    let mut estimate = crate::budget::testbed_run(&scenario, duration, false);
+    let lumped = crate::budget::lumped_run(&scenario, duration, Detail::Full, false);
+    estimate.memory_bytes += lumped.memory_bytes - crate::budget::BASE_BYTES;
+    estimate.cpu_s += lumped.cpu_s;
+    estimate.steps_total += lumped.steps_total;
+    estimate.steps_per_run = estimate.steps_per_run.max(lumped.steps_per_run);
+    check_budget(&estimate, args.force, loaded.then_some(dir.as_path()))?;
+    let what = format!("flipflow compare {}", scenario.origin());
+    let c = if loaded {
+        compare_loaded(&scenario, args.json, &dir, &what)?
     } else {
-        compare::compare(&scenario)
-            .with_context(|| format!("comparing engines on {}", scenario.origin()))?
+        match compare::compare(&scenario) {
+            Err(TestbedError::Diverged(d)) => {
+                return Err(ending::without_outputs(&RunEnd::Diverged(d), &what));
+            }
+            r => r.with_context(|| format!("comparing engines on {}", scenario.origin()))?,
+        }
     };
     if args.json {
         print_json(&c)?;
@@ -113,40 +134,44 @@ fn compare_loaded(
     scenario: &crate::scenario::Scenario,
     quiet: bool,
     dir: &std::path::Path,
+    what: &str,
 ) -> anyhow::Result<Comparison> {
-    let pb = if quiet {
-        indicatif::ProgressBar::hidden()
-    } else {
-        indicatif::ProgressBar::new(1)
-    };
-    pb.set_style(
-        indicatif::ProgressStyle::with_template(
-            "{spinner} loaded testbed [{bar:40}] {percent:>3}% {elapsed} (eta {eta})",
-        )
-        .expect("valid template")
-        .progress_chars("=> "),
+    let stop = signals::install()?;
+    let dt = scenario.testbed.dt_s(scenario.machine.exciter.omega_rad_s);
+    let progress = crate::cli::progress::Reporter::steps(
+        "compare",
+        testbed::steps_for(scenario.solver.duration_s, dt),
+        dt,
     );
     let mut observe = |p: &crate::engine::Progress| {
-        pb.set_length(p.steps);
-        pb.set_position(p.step);
+        progress.set_total(p.steps);
+        progress.set(p.step);
     };
+    let run = crate::machine::simulate(
+        scenario,
+        RunOptions::default()
+            .with_stop(stop)
+            .with_observer(&mut observe),
+    );
+    progress.finish();
     let crate::machine::MachineRun {
         trace,
         deck_trace: deck,
         screening,
-        ..
-    } = crate::machine::simulate(
-        scenario,
-        crate::engine::RunOptions::default().with_observer(&mut observe),
-    )
-    .with_context(|| format!("running the loaded testbed of {}", scenario.origin()))?;
-    pb.finish_and_clear();
+        end,
+    } = run.with_context(|| format!("running the loaded testbed of {}", scenario.origin()))?;
+    if end != RunEnd::Completed {
+        return Err(ending::without_outputs(&end, what));
+    }
     if !quiet {
         crate::cli::common::print_screening(&screening, None, None, scenario.solver.duration_s);
     }
-    let lumped = crate::lumped::simulate(scenario, crate::engine::RunOptions::default())
-        .with_context(|| format!("running the lumped model of {}", scenario.origin()))?
-        .trace;
+    let lumped = crate::lumped::simulate(scenario, RunOptions::default().with_stop(stop))
+        .with_context(|| format!("running the lumped model of {}", scenario.origin()))?;
+    if lumped.end != RunEnd::Completed {
+        return Err(ending::without_outputs(&lumped.end, what));
+    }
+    let lumped = lumped.trace;
     let c = compare::compare_traces(scenario, &lumped, &trace)?;
     let files = write_loaded_outputs(dir, &trace, &lumped, &deck)
         .with_context(|| format!("writing the comparison's files to {}", dir.display()))?;

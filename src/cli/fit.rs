@@ -135,6 +135,17 @@ fn hyperelastic(a: HyperelasticArgs) -> Result<()> {
     if kinds.is_empty() {
         bail!("--models is empty; give e.g. --models mr,nh,yeoh,ogden3,ab");
     }
+    let inputs: Vec<&Path> = [
+        Some(&a.uniaxial),
+        a.compression.as_ref(),
+        a.equibiaxial.as_ref(),
+        a.planar.as_ref(),
+    ]
+    .into_iter()
+    .flatten()
+    .map(|p| p.as_path())
+    .collect();
+    super::common::check_budget(&crate::budget::fit_inputs(&inputs), false, None)?;
     let mut data = vec![ModeData::from_curve(
         Mode::Uniaxial,
         &read_stress_curve(&a.uniaxial, CurveKind::Tension)?,
@@ -222,6 +233,11 @@ pub fn parse_terms(s: &str) -> Result<std::ops::RangeInclusive<usize>> {
 
 fn prony(a: PronyArgs) -> Result<()> {
     let orders = parse_terms(&a.terms)?;
+    super::common::check_budget(
+        &crate::budget::fit_inputs(&[a.relaxation.as_path()]),
+        false,
+        None,
+    )?;
     let curve = read_relaxation(&a.relaxation)?;
     let opts = FitOptions {
         seed: a.seed,

@@ -4,14 +4,25 @@
 //! (Eqs. 14–17), writes `identify.csv`, the loops (`identify_loops.png`, Fig. 8) and K
 //! and θ against n (`identify_k_theta.png`, Fig. 9), and prints the k_ez and c_dz a
 //! lumped scenario should use.
+//!
+//! The rig runs are estimated first (runs, steps, particles, memory) and refused beyond
+//! this machine's limits (`crate::budget`). SIGINT and SIGTERM stop every rig run
+//! between two steps: the outputs are written from the counts whose runs completed
+//! (and the traces of every run that started, up to its last step), the summary says
+//! `complete: false`, and the command exits with 130 / 143. A run the divergence
+//! watchdog stops ends the identification the same way, with exit status 3.
 
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use clap::Args;
 
-use super::common::{ScenarioArgs, out_dir, print_json, progress};
-use crate::panel::{self, EndForce, Identification};
+use super::common::{ScenarioArgs, check_budget, out_dir, print_json};
+use super::ending;
+use super::progress::Reporter;
+use super::signals;
+use crate::engine::RunEnd;
+use crate::panel::{self, EndForce, Identification, IdentifyControl};
 use crate::plot::{Chart, Series, save_png, save_png_grid};
 
 /// Arguments of `flipflow identify`.
@@ -47,11 +58,20 @@ pub struct IdentifyArgs {
     /// Output folder (default recordings/<scenario name>/).
     #[arg(long)]
     out: Option<PathBuf>,
+    /// Run even beyond the run-count, step and CPU-time limits (not the memory and
+    /// disk ones); `--force` is the end force here.
+    #[arg(long)]
+    force_run: bool,
 }
 
 #[derive(serde::Serialize)]
 struct Summary<'a> {
     scenario: &'a str,
+    /// `completed`, `interrupted` or `diverged`.
+    end: &'static str,
+    complete: bool,
+    /// For an incomplete identification: the signal, or the divergence.
+    reason: Option<String>,
     identification: &'a Identification,
     stiffness_fit: String,
     loss_factor_fit: String,
@@ -86,12 +106,16 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
         bail!("--connected-mass-kg {m}: must be a positive mass in kg");
     }
     let m = args.connected_mass_kg;
-    let runs: u64 = counts
-        .iter()
-        .map(|&n| if n == 0 { 1 } else { cfg.replicates as u64 })
-        .sum();
-    let pb = progress(runs, "identify");
-    let id = panel::identify(
+    let dir = out_dir(&args.out, &s);
+    let threads = rayon::current_num_threads() as u64;
+    let mut estimate = crate::budget::identify_runs(&s, &cfg, &counts, threads);
+    estimate.force_flag = "--force-run";
+    check_budget(&estimate, args.force_run, Some(dir.as_path()))?;
+    let stop = signals::install()?;
+    let progress = Reporter::count("identify", estimate.steps_total, "rig steps");
+    progress.announce(&estimate);
+    let on_steps = |n: u64| progress.inc(n);
+    let id = panel::identify_with(
         &pc,
         &cfg,
         &s.particles,
@@ -100,10 +124,14 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
         args.degree,
         args.force,
         m,
-        &|_| pb.inc(1),
-    )
-    .with_context(|| format!("{origin}: building the identification rig"))?;
-    pb.finish_and_clear();
+        &|_| {},
+        IdentifyControl {
+            stop: Some(stop),
+            on_steps: Some(&on_steps),
+        },
+    );
+    progress.finish();
+    let id = id.with_context(|| format!("{origin}: building the identification rig"))?;
     let rec = id.recommend(args.recommend_for);
     let (rec_n, k_rec, c_rec, m_rec) = (
         rec.particles,
@@ -111,10 +139,12 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
         rec.damping_n_s_per_m,
         rec.mass_kg,
     );
-    let dir = out_dir(&args.out, &s);
     let files = write_outputs(&id, &dir)?;
     let summary = Summary {
         scenario: &s.name,
+        end: id.end.label(),
+        complete: id.end.is_complete(),
+        reason: ending::reason(&id.end),
         identification: &id,
         stiffness_fit: id.stiffness_fit.describe("N/m"),
         loss_factor_fit: id.loss_factor_fit.describe(""),
@@ -123,8 +153,15 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
         recommended_damping_n_s_per_m: c_rec,
         files,
     };
+    let what = format!("flipflow identify {origin}");
+    let at_s = id
+        .runs
+        .iter()
+        .map(|r| r.steps as f64 * cfg.dt_s)
+        .fold(0.0, f64::max);
     if args.json {
-        return print_json(&summary);
+        print_json(&summary)?;
+        return ending::conclude(&id.end, &what, at_s);
     }
     println!(
         "{origin}: panel {:.3} kg, drive ±{:.2} mm at {} rad/s, dt {:.1e} s, mount stretch {}",
@@ -211,10 +248,17 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
             "the mass the panel carries: panel + particles"
         }
     );
+    if id.end != RunEnd::Completed {
+        println!(
+            "{}: the table and fits hold the {} count(s) whose runs all completed",
+            id.end.label(),
+            id.rows.len()
+        );
+    }
     for f in &summary.files {
         println!("wrote {f}");
     }
-    Ok(())
+    ending::conclude(&id.end, &what, at_s)
 }
 
 fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<Vec<String>> {
@@ -281,7 +325,7 @@ fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<V
         "displacement of clamp B (mm)",
         force_name,
     );
-    for run in &id.runs {
+    for run in id.runs.iter().filter(|r| r.end == RunEnd::Completed) {
         let (a, b) = run.steady_range;
         let x = run.trace.channel("x_m").expect("channel");
         let f = run.trace.channel(channel).expect("channel");

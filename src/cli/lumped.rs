@@ -1,15 +1,26 @@
 //! `flipflow lumped WORLD`: steady-state amplitudes of the 2-DOF model, the trace as
 //! CSV and MCAP, the time response (Fig. 12) and the x2 phase portrait as PNG.
+//!
+//! The run's size is estimated first (steps, trace rows, memory, files) and refused
+//! beyond this machine's limits (`crate::budget`). SIGINT and SIGTERM stop the run
+//! between two steps: the files are written from the steps that ran (the MCAP's
+//! run-end record and the summary say `complete: false`) and the command exits with
+//! 130 / 143; a run the divergence watchdog stops is written the same way and exits
+//! with 3.
 
 use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::Args;
 
-use super::common::{ScenarioArgs, out_dir, print_json};
+use super::common::{ScenarioArgs, check_budget, out_dir, print_json};
+use super::ending;
+use super::progress::Reporter;
+use super::signals;
+use crate::engine::{Detail, Divergence, RunEnd, RunOptions};
 use crate::lumped::{self, LumpedRun};
 use crate::plot::{Chart, Series, save_png, save_png_grid};
-use crate::record::{Metadata, write_trace_mcap};
+use crate::record::{Metadata, RUN_END_RECORD_NAME, write_trace_mcap_with_end};
 use crate::scenario::Scenario;
 
 /// Arguments of `flipflow lumped`.
@@ -26,11 +37,21 @@ pub struct LumpedArgs {
     /// Write no files, only print.
     #[arg(long)]
     no_files: bool,
+    /// Run even beyond the step and CPU-time limits (not the memory and disk ones).
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(serde::Serialize)]
 struct Summary<'a> {
     scenario: &'a str,
+    /// `completed`, `interrupted` or `diverged`.
+    end: &'static str,
+    complete: bool,
+    /// For an incomplete run: the signal, or the divergence.
+    reason: Option<String>,
+    divergence: Option<Divergence>,
+    simulated_s: f64,
     omega_rad_s: f64,
     f0_n: f64,
     dt_s: f64,
@@ -51,15 +72,39 @@ struct Summary<'a> {
 /// Run the command.
 pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
     let s = args.scenario.load()?;
-    let run = lumped::simulate(&s, crate::engine::RunOptions::default())
-        .with_context(|| format!("{}: lumped simulation", s.origin()))?;
+    let dir = out_dir(&args.out, &s);
+    let estimate = crate::budget::lumped_run(&s, s.solver.duration_s, Detail::Full, !args.no_files);
+    check_budget(
+        &estimate,
+        args.force,
+        (!args.no_files).then_some(dir.as_path()),
+    )?;
+    let stop = signals::install()?;
+    let dt = s.dt_s();
+    let progress = Reporter::steps("lumped", estimate.steps_per_run, dt);
+    progress.announce(&estimate);
+    let mut observe = |p: &crate::engine::Progress| progress.set(p.step);
+    let run = lumped::simulate(
+        &s,
+        RunOptions::default()
+            .with_stop(stop)
+            .with_observer(&mut observe),
+    );
+    progress.finish();
+    let run = run.with_context(|| format!("{}: lumped simulation", s.origin()))?;
+    let simulated_s = run.trace.time_s.last().copied().unwrap_or(0.0);
     let mut files = Vec::new();
     if !args.no_files {
-        files = write_outputs(&s, &run, &out_dir(&args.out, &s))?;
+        files = write_outputs(&s, &run, &dir)?;
     }
     let st = &run.steady;
     let summary = Summary {
         scenario: &s.name,
+        end: run.end.label(),
+        complete: run.end.is_complete(),
+        reason: ending::reason(&run.end),
+        divergence: run.end.divergence().cloned(),
+        simulated_s,
         omega_rad_s: st.omega_rad_s,
         f0_n: s.machine.exciter.force_amplitude_n(),
         dt_s: s.dt_s(),
@@ -76,16 +121,23 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
         complexity: st.motion.complexity,
         files,
     };
+    let what = format!("flipflow lumped {}", s.origin());
     if args.json {
-        return print_json(&summary);
+        print_json(&summary)?;
+        return ending::conclude(&run.end, &what, simulated_s);
     }
     println!(
-        "{}: ω = {} rad/s, F0 = {:.1} N, dt = {:.3e} s, {} s simulated",
+        "{}: ω = {} rad/s, F0 = {:.1} N, dt = {:.3e} s, {} s simulated{}",
         s.origin(),
         summary.omega_rad_s,
         summary.f0_n,
         summary.dt_s,
-        s.solver.duration_s
+        summary.simulated_s,
+        if run.end == RunEnd::Completed {
+            String::new()
+        } else {
+            format!(" ({}: incomplete)", summary.end)
+        }
     );
     println!(
         "steady state from t = {:.2} s over {} cycles{}",
@@ -116,7 +168,7 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
     for f in &summary.files {
         println!("wrote {f}");
     }
-    Ok(())
+    ending::conclude(&run.end, &what, simulated_s)
 }
 
 /// Trace CSV and MCAP (topic `/trace`, one field per channel), time response and phase
@@ -134,7 +186,13 @@ fn write_outputs(
     files.push(csv.display().to_string());
     let mcap = dir.join("lumped.mcap");
     let meta = Metadata::new("lumped", &s.to_ron(), s.seed, s.dt_s());
-    write_trace_mcap(&run.trace, &mcap, &meta)
+    let steps = run.trace.len().saturating_sub(1) as u64;
+    let simulated_s = run.trace.time_s.last().copied().unwrap_or(0.0);
+    let end = (
+        RUN_END_RECORD_NAME,
+        ending::run_end_metadata(&run.end, steps, simulated_s),
+    );
+    write_trace_mcap_with_end(&run.trace, &mcap, &meta, Some(end))
         .with_context(|| format!("writing {}", mcap.display()))?;
     files.push(mcap.display().to_string());
     let t = &run.trace.time_s;

@@ -8,7 +8,8 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::Args;
 
-use super::common::{print_json, progress};
+use super::common::{check_budget, print_json};
+use super::progress::Reporter;
 use crate::lumped;
 use crate::optimize::dynamic_stiffness::dynamic_stiffness_curve;
 use crate::optimize::spring_design::{
@@ -43,6 +44,10 @@ pub struct OptimizeArgs {
     /// Write no files, only print.
     #[arg(long)]
     pub no_files: bool,
+    /// Run even beyond the run-count, step and CPU-time limits (not the memory and
+    /// disk ones).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// One spring in the report.
@@ -97,20 +102,35 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<()> {
         solver,
         ..
     } = &loaded;
-    let started = Instant::now();
     let max_generations = solver.settings().max_generations_for(3);
-    let pb = progress(max_generations as u64, "generation");
-    let result = solver
-        .run_with_progress(problem, |g| {
-            pb.set_position(g.generation as u64);
-            let change = g
-                .mean_spread_change
-                .map(|c| format!("{c:.1e}"))
-                .unwrap_or_else(|| "-".into());
-            pb.set_message(format!("front {} Δspread {change}", g.front_size));
-        })
-        .with_context(|| format!("{}: NSGA-II run", args.study.display()))?;
-    pb.finish_and_clear();
+    // Every evaluation is two lumped runs (nominal and changed); the initial population
+    // and each generation's children are evaluated, at most max_generations times.
+    let population = solver.settings().population() as u64;
+    let evaluations = population.saturating_mul(max_generations as u64 + 1);
+    let mut estimate = crate::budget::lumped_runs(
+        problem.scenario(),
+        evaluations.saturating_mul(2),
+        rayon::current_num_threads() as u64,
+        crate::engine::Detail::Motion,
+        crate::budget::Knob::new("nsga2.population_size", population as f64)
+            .integer()
+            .or("or nsga2.max_generations"),
+    );
+    estimate.what = args.study.display().to_string();
+    check_budget(&estimate, args.force, None)?;
+    let started = Instant::now();
+    let progress = Reporter::count("optimize", max_generations as u64, "generations");
+    progress.announce(&estimate);
+    let result = solver.run_with_progress(problem, |g| {
+        let change = g
+            .mean_spread_change
+            .map(|c| format!("{c:.1e}"))
+            .unwrap_or_else(|| "-".into());
+        progress.set_message(format!("front {} Δspread {change}", g.front_size));
+        progress.set(g.generation as u64);
+    });
+    progress.finish();
+    let result = result.with_context(|| format!("{}: NSGA-II run", args.study.display()))?;
     let wall_s = started.elapsed().as_secs_f64();
 
     let s = problem.scenario();

@@ -23,6 +23,9 @@ pub struct PaperArgs {
     /// Print the result as JSON.
     #[arg(long)]
     json: bool,
+    /// Run even beyond the step and CPU-time limits (not the memory one).
+    #[arg(long)]
+    force: bool,
 }
 
 #[derive(serde::Serialize)]
@@ -45,6 +48,21 @@ pub fn run(args: PaperArgs) -> anyhow::Result<()> {
             AmplitudeConvention::PeakToPeak,
         ]
     };
+    // Per convention: the calibration's simulations, the baseline and the cases.
+    let per = if args.no_calibrate {
+        0
+    } else {
+        crate::lumped::calibrate::MAX_ITERATIONS
+    } + 1
+        + crate::lumped::cases::case_overrides(&base).len();
+    let estimate = crate::budget::lumped_runs(
+        &base,
+        (per * conventions.len()) as u64,
+        1,
+        crate::engine::Detail::Motion,
+        crate::budget::Knob::new("solver.duration_s", base.solver.duration_s),
+    );
+    super::common::check_budget(&estimate, args.force, None)?;
     let mut readings = Vec::new();
     for conv in conventions {
         let mut s = base.clone();

@@ -1,26 +1,29 @@
 //! `flipflow run WORLD [--duration S] [--out recordings/NAME.mcap] [--set PATH=VALUE]`:
-//! a headless testbed run recorded to MCAP, with a progress bar (simulated time and
-//! real-time factor) and a summary (amplitudes, wall time).
+//! a headless testbed run recorded to MCAP, with progress (a bar on a terminal, plain
+//! lines in a job log: simulated time and real-time factor) and a summary (amplitudes,
+//! wall time).
 //!
-//! Ctrl-C (SIGINT) stops the run between two steps; the recording is finished and
-//! renamed into place, complete up to the last step, and the command exits with 130.
+//! The run's size is estimated first (steps, particles, trace, recording) and refused
+//! beyond this machine's limits (`crate::budget`; `--force` for a long run that is
+//! meant). SIGINT and SIGTERM stop the run between two steps; the recording is
+//! finished and renamed into place, complete up to the last step, its run-end
+//! metadata record says `complete: false`, and the command exits with 130 / 143. The
+//! divergence watchdog ends a run the same way, with exit status 3.
 
 use std::path::PathBuf;
-use std::sync::Arc;
-use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use anyhow::{Context, bail};
 use clap::Args;
 
 use crate::analysis::SteadySettings;
-use crate::cli::common::{ScenarioArgs, print_json};
-use crate::engine::{RunEnd, RunOptions};
-use crate::record::Metadata;
+use crate::cli::common::{ScenarioArgs, check_budget, print_json};
+use crate::cli::ending;
+use crate::cli::progress::Reporter;
+use crate::cli::signals;
+use crate::engine::{Divergence, RunEnd, RunOptions};
+use crate::record::{Metadata, RUN_END_RECORD_NAME};
 use crate::testbed::{self, Testbed};
-
-/// Exit status after an interrupted run (128 + SIGINT), as shells report it.
-pub const EXIT_INTERRUPTED: i32 = 130;
 
 /// Arguments of `flipflow run`.
 #[derive(Debug, Args)]
@@ -40,6 +43,9 @@ pub struct RunArgs {
     /// Print the summary as one JSON document on stdout.
     #[arg(long)]
     pub json: bool,
+    /// Run even beyond the step and CPU-time limits (not the memory and disk ones).
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// The end-of-run summary.
@@ -47,6 +53,11 @@ pub struct RunArgs {
 struct Summary {
     scenario: String,
     completed: bool,
+    /// `completed`, `interrupted` or `diverged`.
+    end: &'static str,
+    /// For an incomplete run: the signal, or the divergence.
+    reason: Option<String>,
+    divergence: Option<Divergence>,
     steps: u64,
     dt_s: f64,
     simulated_s: f64,
@@ -70,24 +81,32 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     if !(duration.is_finite() && duration > 0.0) {
         bail!("--duration {duration}: the simulated duration must be a positive number of seconds");
     }
+    let out = (!args.no_record).then(|| {
+        args.out
+            .clone()
+            .unwrap_or_else(|| PathBuf::from("recordings").join(format!("{}.mcap", scenario.name)))
+    });
+    let estimate = crate::budget::testbed_run(&scenario, duration, out.is_some());
+    let out_dir = out.as_ref().map(|p| {
+        p.parent()
+            .filter(|d| !d.as_os_str().is_empty())
+            .map(|d| d.to_path_buf())
+            .unwrap_or_else(|| PathBuf::from("."))
+    });
+    check_budget(&estimate, args.force, out_dir.as_deref())?;
+    // Installed before the world is built and the recording opens: a signal from now
+    // on finishes the recording.
+    let stop = signals::install()?;
     let mut tb = Testbed::new(&scenario)
         .with_context(|| format!("building the testbed of {}", scenario.origin()))?;
     crate::machine::install(&mut tb, &scenario)
         .with_context(|| format!("building the panel deck of {}", scenario.origin()))?;
     let dt = tb.dt_s();
     let steps = testbed::steps_for(duration, dt);
-    // Installed before the recording opens: a Ctrl-C from then on finishes it.
-    let stop = Arc::new(AtomicBool::new(false));
-    {
-        let stop = stop.clone();
-        ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed))
-            .context("installing the Ctrl-C handler")?;
+    let what = format!("flipflow run {}", scenario.origin());
+    if signals::received().is_some() {
+        return Err(ending::stopped_before_output(&what));
     }
-    let out = (!args.no_record).then(|| {
-        args.out
-            .clone()
-            .unwrap_or_else(|| PathBuf::from("recordings").join(format!("{}.mcap", scenario.name)))
-    });
     if let Some(path) = &out {
         let mut meta = Metadata::new("testbed", &scenario.to_ron(), scenario.seed, dt);
         meta.extra
@@ -100,30 +119,24 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
             .with_context(|| format!("opening the recording {}", path.display()))?;
     }
 
-    let pb = indicatif::ProgressBar::new(steps);
-    pb.set_style(
-        indicatif::ProgressStyle::with_template("{spinner} [{bar:40}] {percent:>3}% {msg}")
-            .expect("valid template")
-            .progress_chars("=> "),
-    );
+    let progress = Reporter::steps("run", steps, dt);
+    progress.announce(&estimate);
     let started = Instant::now();
-    let mut observe = |p: &crate::engine::Progress| {
-        let sim = p.simulated_s();
-        let rtf = sim / started.elapsed().as_secs_f64().max(1e-9);
-        pb.set_position(p.step);
-        pb.set_message(format!(
-            "t = {sim:.3} / {duration:.3} s  {rtf:.2}× real time"
-        ));
-    };
+    let mut observe = |p: &crate::engine::Progress| progress.set(p.step);
     let mut options = RunOptions::for_duration(duration)
-        .with_stop(&stop)
+        .with_stop(stop)
         .with_observer(&mut observe);
     let end = tb.run(&mut options);
-    pb.finish_and_clear();
+    progress.finish();
     let end = end.context("running the testbed")?;
     let wall = started.elapsed().as_secs_f64();
-    let recorded = tb.finish_recording().context("finishing the recording")?;
     let done = tb.step_count();
+    let recorded = tb
+        .finish_recording_with(Some((
+            RUN_END_RECORD_NAME,
+            ending::run_end_metadata(&end, done, done as f64 * dt),
+        )))
+        .context("finishing the recording")?;
     let deck = tb.world().get_resource::<crate::machine::DeckState>();
     let screening = deck.map(|d| d.screening.summary());
     let particles_on_deck = deck.map(|d| d.on_deck());
@@ -135,6 +148,9 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let summary = Summary {
         scenario: scenario.name.clone(),
         completed: end == RunEnd::Completed,
+        end: end.label(),
+        reason: ending::reason(&end),
+        divergence: end.divergence().cloned(),
         steps: done,
         dt_s: dt,
         simulated_s: done as f64 * dt,
@@ -153,22 +169,11 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     } else {
         print_summary(&summary);
     }
-    if end == RunEnd::Interrupted {
-        eprintln!(
-            "interrupted at t = {:.4} s; the recording is complete up to that step",
-            summary.simulated_s
-        );
-        std::process::exit(EXIT_INTERRUPTED);
-    }
-    Ok(())
+    ending::conclude(&end, &what, summary.simulated_s)
 }
 
 fn print_summary(s: &Summary) {
-    let state = if s.completed {
-        "completed"
-    } else {
-        "interrupted"
-    };
+    let state = s.end;
     println!(
         "{}: {state}, {} steps of {:.3e} s = {:.3} s simulated in {:.2} s wall ({:.2}× real time, {:.0} steps/s)",
         s.scenario, s.steps, s.dt_s, s.simulated_s, s.wall_s, s.real_time_factor, s.steps_per_s

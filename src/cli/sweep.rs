@@ -1,6 +1,12 @@
 //! `flipflow sweep WORLD --omega FROM:TO:POINTS`: steady amplitudes against ω
 //! (Fig. 13), optionally with the unloaded panel (`--no-material`) or one curve per
 //! value of any scenario field (`--vary PATH=V1,V2,…`, Fig. 14).
+//!
+//! The sweep's size (points × curves, steps, memory) is estimated before the frequency
+//! list is built and refused beyond this machine's limits (`crate::budget`; `--force`
+//! for a big sweep that is meant). SIGINT and SIGTERM skip the points not yet done:
+//! the CSV and chart hold the points that completed, the command says the sweep is
+//! incomplete and exits with 130 / 143.
 
 use std::io::Write;
 use std::path::PathBuf;
@@ -8,8 +14,10 @@ use std::path::PathBuf;
 use anyhow::{Context, bail};
 use clap::Args;
 
-use super::common::{ScenarioArgs, out_dir, print_json, progress};
-use crate::lumped::sweep::{SweepPoint, linspace, sweep};
+use super::common::{ScenarioArgs, check_budget, out_dir, print_json};
+use super::progress::Reporter;
+use super::signals;
+use crate::lumped::sweep::{SweepPoint, linspace, sweep_with};
 use crate::output::AtomicFile;
 use crate::plot::{Chart, Series, save_png_grid};
 
@@ -38,6 +46,10 @@ pub struct SweepArgs {
     /// arrays; each shard writes sweep.shard-I-of-N.csv, and the CSVs concatenate.
     #[arg(long, value_name = "I/N")]
     shard: Option<String>,
+    /// Run even beyond the run-count, step and CPU-time limits (not the memory and
+    /// disk ones).
+    #[arg(long)]
+    force: bool,
 }
 
 /// Parse I/N with 0 ≤ I < N.
@@ -63,6 +75,12 @@ struct Curve {
 
 /// Parse FROM:TO:POINTS.
 pub fn parse_range(text: &str) -> anyhow::Result<Vec<f64>> {
+    let (from, to, n) = parse_range_spec(text)?;
+    Ok(linspace(from, to, n))
+}
+
+/// Parse FROM:TO:POINTS into its three numbers (without building the list).
+pub fn parse_range_spec(text: &str) -> anyhow::Result<(f64, f64, usize)> {
     let parts: Vec<&str> = text.split(':').collect();
     if parts.len() != 3 {
         bail!("--omega {text}: expected FROM:TO:POINTS, e.g. 40:130:91");
@@ -79,25 +97,21 @@ pub fn parse_range(text: &str) -> anyhow::Result<Vec<f64>> {
         .trim()
         .parse()
         .with_context(|| format!("--omega {text}: POINTS is not a whole number"))?;
-    if !(from > 0.0 && to > 0.0) || n == 0 {
+    if !(from > 0.0 && to > 0.0 && from.is_finite() && to.is_finite()) || n == 0 {
         bail!("--omega {text}: frequencies must be positive and POINTS at least 1");
     }
-    Ok(linspace(from, to, n))
+    Ok((from, to, n))
 }
 
 /// Run the command.
 pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     let base = args.scenario.load()?;
-    let mut omegas = parse_range(&args.omega)?;
+    let (from, to, points) = parse_range_spec(&args.omega)?;
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
-    if let Some((i, n)) = shard {
-        omegas = omegas
-            .into_iter()
-            .enumerate()
-            .filter(|(k, _)| k % n == i)
-            .map(|(_, w)| w)
-            .collect();
-    }
+    let shard_points = match shard {
+        Some((i, n)) => (points - i.min(points)).div_ceil(n),
+        None => points,
+    };
     // Every curve's scenario is built and validated before any simulation starts.
     let mut variants: Vec<(String, Vec<String>)> = Vec::new();
     match &args.vary {
@@ -117,11 +131,42 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
             vec!["machine.panel.enabled=false".into()],
         ));
     }
-    let mut scenarios = Vec::new();
+    let mut curves_s = Vec::new();
     for (label, ov) in &variants {
         let mut s = base.clone();
         s.apply_overrides(ov)?;
         s.validate()?;
+        curves_s.push((label, ov, s));
+    }
+    // The size of every curve, before the frequency list exists.
+    let threads = rayon::current_num_threads() as u64;
+    let dir = out_dir(&args.out, &base);
+    let mut estimate = crate::budget::sweep(&base, from, to, shard_points as u64, 0, threads);
+    for (_, _, s) in &curves_s {
+        let e = crate::budget::sweep(s, from, to, shard_points as u64, 1, threads);
+        estimate.runs = estimate.runs.saturating_add(e.runs);
+        estimate.steps_total = estimate.steps_total.saturating_add(e.steps_total);
+        estimate.steps_per_run = estimate.steps_per_run.max(e.steps_per_run);
+        estimate.memory_bytes = estimate.memory_bytes.max(e.memory_bytes);
+        estimate.output_bytes = estimate.output_bytes.saturating_add(e.output_bytes);
+        estimate.cpu_s += e.cpu_s;
+        estimate.trace_rows = estimate.trace_rows.max(e.trace_rows);
+    }
+    estimate.memory_bytes = estimate
+        .memory_bytes
+        .saturating_add(estimate.runs.saturating_mul(256));
+    check_budget(&estimate, args.force, Some(dir.as_path()))?;
+    let mut omegas = linspace(from, to, points);
+    if let Some((i, n)) = shard {
+        omegas = omegas
+            .into_iter()
+            .enumerate()
+            .filter(|(k, _)| k % n == i)
+            .map(|(_, w)| w)
+            .collect();
+    }
+    let mut scenarios = Vec::new();
+    for (label, ov, s) in curves_s {
         for &w in &omegas {
             let mut t = s.clone();
             t.machine.exciter.omega_rad_s = w;
@@ -129,18 +174,28 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         }
         scenarios.push((label.clone(), ov.clone(), s));
     }
-    let pb = progress((omegas.len() * scenarios.len()) as u64, "sweep");
+    let stop = signals::install()?;
+    let progress = Reporter::count("sweep", (omegas.len() * scenarios.len()) as u64, "points");
+    progress.announce(&estimate);
     let mut curves = Vec::new();
+    let mut missing = 0;
     for (label, overrides, s) in &scenarios {
-        let points = sweep(s, &omegas, &|| pb.inc(1))?;
+        let points = sweep_with(s, &omegas, Some(stop), &|| progress.inc(1));
+        let points = match points {
+            Ok(p) => p,
+            Err(e) => {
+                progress.finish();
+                return Err(e.into());
+            }
+        };
+        missing += points.iter().filter(|p| p.is_none()).count();
         curves.push(Curve {
             label: label.clone(),
             overrides: overrides.clone(),
-            points,
+            points: points.into_iter().flatten().collect(),
         });
     }
-    pb.finish_and_clear();
-    let dir = out_dir(&args.out, &base);
+    progress.finish();
     let csv = match shard {
         Some((i, n)) => dir.join(format!("sweep.shard-{i}-of-{n}.csv")),
         None => dir.join("sweep.csv"),
@@ -192,8 +247,17 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         None => dir.join("sweep.png"),
     };
     save_png_grid(&[c1, c2], 2, &png, (700, 500))?;
+    let what = format!("flipflow sweep {}", base.origin());
+    let total = omegas.len() * curves.len();
+    let end = if missing > 0 {
+        crate::engine::RunEnd::Interrupted
+    } else {
+        crate::engine::RunEnd::Completed
+    };
+    let at = format!("after {} of {total} points", total - missing);
     if args.json {
-        return print_json(&curves);
+        print_json(&curves)?;
+        return super::ending::conclude_at(&end, &what, &at);
     }
     println!(
         "{}: {} frequencies × {} curves",
@@ -221,6 +285,9 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
             }
         );
     }
+    if missing > 0 {
+        println!("incomplete: {missing} of {total} points were not run");
+    }
     println!("wrote {}\nwrote {}", csv.display(), png.display());
-    Ok(())
+    super::ending::conclude_at(&end, &what, &at)
 }

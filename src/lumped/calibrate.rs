@@ -13,7 +13,7 @@ use super::{LumpedError, simulate};
 /// Relative accuracy of the calibrated amplitude.
 pub const CALIBRATION_TOLERANCE: f64 = 1e-5;
 /// Iteration limit.
-const MAX_ITERATIONS: usize = 40;
+pub const MAX_ITERATIONS: usize = 40;
 
 /// Result of a calibration.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]

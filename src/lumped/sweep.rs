@@ -3,6 +3,8 @@
 //! Points are independent simulations, run in parallel with rayon (across runs, not
 //! within one: see docs/architecture.md on threads).
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use rayon::prelude::*;
 
 use crate::analysis::MotionClass;
@@ -50,15 +52,38 @@ pub fn sweep(
     omegas: &[f64],
     on_done: &(dyn Fn() + Sync),
 ) -> Result<Vec<SweepPoint>, LumpedError> {
+    Ok(sweep_with(base, omegas, None, on_done)?
+        .into_iter()
+        .flatten()
+        .collect())
+}
+
+/// [`sweep`] that `stop` can end early: the points not run (not started, or stopped
+/// part-way) are `None`, the others are what [`sweep`] gives. Points are collected in
+/// the order of `omegas`, so the result does not depend on the number of threads.
+pub fn sweep_with(
+    base: &Scenario,
+    omegas: &[f64],
+    stop: Option<&AtomicBool>,
+    on_done: &(dyn Fn() + Sync),
+) -> Result<Vec<Option<SweepPoint>>, LumpedError> {
     omegas
         .par_iter()
         .map(|&w| {
+            if stop.is_some_and(|f| f.load(Ordering::Relaxed)) {
+                return Ok(None);
+            }
             let mut s = base.clone();
             s.machine.exciter.omega_rad_s = w;
-            let run = simulate(&s, crate::engine::RunOptions::motion())?.completed()?;
+            let mut options = crate::engine::RunOptions::motion();
+            options.stop = stop;
+            let run = simulate(&s, options)?.completed()?;
+            if run.end != crate::engine::RunEnd::Completed {
+                return Ok(None);
+            }
             on_done();
             let st = run.steady;
-            Ok(SweepPoint {
+            Ok(Some(SweepPoint {
                 omega_rad_s: w,
                 f0_n: s.machine.exciter.force_amplitude_n(),
                 x1_m: st.x1.steady_mean,
@@ -68,7 +93,7 @@ pub fn sweep(
                 settled: st.window.settled,
                 motion: st.motion.class,
                 complexity: st.motion.complexity,
-            })
+            }))
         })
         .collect()
 }

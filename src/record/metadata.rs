@@ -4,6 +4,10 @@ use std::collections::BTreeMap;
 
 /// Name of the MCAP metadata record holding [`Metadata`].
 pub const METADATA_RECORD_NAME: &str = "flipflow";
+/// Name of the MCAP metadata record written when a run ends: `end` (`completed`,
+/// `interrupted` or `diverged`), `complete` (`true`/`false`), `steps`, `simulated_s`
+/// and, for an incomplete run, `reason`.
+pub const RUN_END_RECORD_NAME: &str = "flipflow.run_end";
 /// Name of the attachment holding the scenario RON text.
 pub const SCENARIO_ATTACHMENT_NAME: &str = "scenario.ron";
 

@@ -32,11 +32,13 @@ mod time;
 mod trace_mcap;
 
 pub use error::RecordError;
-pub use metadata::{METADATA_RECORD_NAME, Metadata, SCENARIO_ATTACHMENT_NAME};
+pub use metadata::{METADATA_RECORD_NAME, Metadata, RUN_END_RECORD_NAME, SCENARIO_ATTACHMENT_NAME};
 pub use plot_units::{PLOT_MESSAGE, PLOT_TOPIC, PlotField, TraceTopics, plot_field};
 pub use recorder::{
     CHUNK_SIZE_BYTES, McapRecorder, MessageChannel, RecordingSummary, ScalarChannel,
 };
 pub use scalar_schema::{PACKAGE, ScalarSchema, fields_of_descriptor_set, is_identifier};
 pub use time::{NS_PER_S, foxglove_timestamp, sim_time_ns};
-pub use trace_mcap::{TRACE_MESSAGE, TRACE_TOPIC, read_trace_mcap, write_trace_mcap};
+pub use trace_mcap::{
+    TRACE_MESSAGE, TRACE_TOPIC, read_trace_mcap, write_trace_mcap, write_trace_mcap_with_end,
+};

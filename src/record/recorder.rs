@@ -254,6 +254,21 @@ impl McapRecorder {
         self.write(ch.id, seq, t_ns)
     }
 
+    /// Write a further metadata record `name` (e.g. how the run ended, written just
+    /// before [`finish`](Self::finish)).
+    pub fn write_metadata(
+        &mut self,
+        name: &str,
+        metadata: BTreeMap<String, String>,
+    ) -> Result<(), RecordError> {
+        let record = mcap::records::Metadata {
+            name: name.to_string(),
+            metadata,
+        };
+        let r = self.writer_mut().write_metadata(&record);
+        r.map_err(|e| self.mcap(e))
+    }
+
     /// Write the summary and footer, sync, and rename the file into place.
     pub fn finish(mut self) -> Result<RecordingSummary, RecordError> {
         let mut w = self.writer.take().expect("finish once");

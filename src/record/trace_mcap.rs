@@ -19,6 +19,17 @@ pub fn write_trace_mcap(
     path: &Path,
     meta: &Metadata,
 ) -> Result<RecordingSummary, RecordError> {
+    write_trace_mcap_with_end(trace, path, meta, None)
+}
+
+/// [`write_trace_mcap`], with the further metadata record `end` (name, key/values:
+/// how the run ended, [`super::RUN_END_RECORD_NAME`]) written last.
+pub fn write_trace_mcap_with_end(
+    trace: &Trace,
+    path: &Path,
+    meta: &Metadata,
+    end: Option<(&str, std::collections::BTreeMap<String, String>)>,
+) -> Result<RecordingSummary, RecordError> {
     let mut rec = McapRecorder::create(path, meta)?;
     let fields: Vec<(&str, &str)> = trace
         .channels
@@ -32,6 +43,9 @@ pub fn write_trace_mcap(
             *r = c.values[i];
         }
         topics.log(&mut rec, t, &row)?;
+    }
+    if let Some((name, map)) = end {
+        rec.write_metadata(name, map)?;
     }
     rec.finish()
 }

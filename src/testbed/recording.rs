@@ -371,6 +371,15 @@ impl TestbedRecording {
         self.rec.log(&mut self.extra_scenes[ch.0], t_s, &update)
     }
 
+    /// Write a further metadata record `name` before finishing (how the run ended).
+    pub fn write_metadata(
+        &mut self,
+        name: &str,
+        metadata: std::collections::BTreeMap<String, String>,
+    ) -> Result<(), RecordError> {
+        self.rec.write_metadata(name, metadata)
+    }
+
     /// Finish and rename the recording into place.
     pub fn finish(self) -> Result<RecordingSummary, RecordError> {
         self.rec.finish()

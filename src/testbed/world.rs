@@ -314,8 +314,22 @@ impl Testbed {
 
     /// Finish the recording, if one is open, and rename it into place.
     pub fn finish_recording(&mut self) -> Result<Option<RecordingSummary>, TestbedError> {
+        self.finish_recording_with(None)
+    }
+
+    /// [`finish_recording`](Self::finish_recording), first writing the metadata record
+    /// `end` (name, key/values), e.g. how the run ended.
+    pub fn finish_recording_with(
+        &mut self,
+        end: Option<(&str, std::collections::BTreeMap<String, String>)>,
+    ) -> Result<Option<RecordingSummary>, TestbedError> {
         match self.world.non_send_mut::<RecordingSlot>().recording.take() {
-            Some(rec) => Ok(Some(rec.finish()?)),
+            Some(mut rec) => {
+                if let Some((name, map)) = end {
+                    rec.write_metadata(name, map)?;
+                }
+                Ok(Some(rec.finish()?))
+            }
             None => Ok(None),
         }
     }

@@ -42,7 +42,7 @@ fn trace_round_trips_through_mcap() {
     // Each sample on /trace and on its plot-unit copy /plot.
     assert_eq!(summary.message_count, 2 * tr.len() as u64);
     assert!(
-        !flipflow::output::temp_path_for(&path).exists(),
+        flipflow::output::temp_files_in(&dir).is_empty(),
         "temp file renamed away"
     );
 
@@ -143,6 +143,6 @@ fn dropped_recorder_leaves_no_file() {
         assert!(rec.log_scalars(ch, -1.0, &[1.0]).is_err(), "negative time");
     }
     assert!(!path.exists());
-    assert!(!flipflow::output::temp_path_for(&path).exists());
+    assert!(flipflow::output::temp_files_in(&dir).is_empty());
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -38,7 +38,7 @@ fn short_run_writes_a_recording_and_a_json_summary() {
     assert!((dt - std::f64::consts::TAU / (70.0 * 2048.0)).abs() < 1e-18);
     assert_eq!(j["steps"].as_u64().unwrap(), (0.3 / dt).round() as u64);
     assert_eq!(j["completed"], true);
-    assert!(out.exists() && !flipflow::output::temp_path_for(&out).exists());
+    assert!(out.exists() && flipflow::output::temp_files_in(&dir).is_empty());
     let bytes = std::fs::read(&out).unwrap();
     let s = mcap::Summary::read(&bytes).unwrap().unwrap();
     assert_eq!(

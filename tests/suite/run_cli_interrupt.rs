@@ -17,7 +17,6 @@ const FRAMES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/frames.ron");
 fn sigint_leaves_a_complete_recording() {
     let dir = std::env::temp_dir().join(format!("flipflow-sigint-{}", std::process::id()));
     let out = dir.join("interrupted.mcap");
-    let tmp = flipflow::output::temp_path_for(&out);
     let mut child = Command::new(env!("CARGO_BIN_EXE_flipflow"))
         .args(["run", FRAMES, "--duration", "3600", "--out"])
         .arg(&out)
@@ -28,7 +27,7 @@ fn sigint_leaves_a_complete_recording() {
     // Wait until the recording is open (the Ctrl-C handler is installed before it)
     // and has been written to for a while.
     let start = Instant::now();
-    while !tmp.exists() {
+    while flipflow::output::temp_files_in(&dir).is_empty() {
         assert!(
             start.elapsed() < Duration::from_secs(30),
             "recording never started"
@@ -56,7 +55,10 @@ fn sigint_leaves_a_complete_recording() {
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(status.code(), Some(130), "stderr: {stderr}");
     assert!(stderr.contains("interrupted"), "{stderr}");
-    assert!(out.exists() && !tmp.exists(), "finished and renamed");
+    assert!(
+        out.exists() && flipflow::output::temp_files_in(&dir).is_empty(),
+        "finished and renamed"
+    );
 
     // A complete file: summary with statistics, every message decodes, and the
     // /trace samples are the first steps of an uninterrupted run, bit for bit.
