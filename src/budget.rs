@@ -230,6 +230,8 @@ pub struct Estimate {
     pub steps_knob: Knob,
     /// What sets the number of runs.
     pub runs_knob: Knob,
+    /// What sets the CPU time besides the steps' knob, if anything.
+    pub cpu_knob: Option<Knob>,
     /// The command's override of the step, run and CPU limits (`--force`).
     pub force_flag: &'static str,
 }
@@ -250,15 +252,16 @@ impl Estimate {
             memory_knob: Knob::new("the run's size", 1.0),
             steps_knob: Knob::new("the simulated duration", 1.0),
             runs_knob: Knob::new("the number of runs", 1.0),
+            cpu_knob: None,
             force_flag: "--force",
         }
     }
 
     /// Check against `limits`: memory always, the output bytes against the free space
     /// of `out_dir` (when given), steps, runs and CPU time unless `force`. Of the
-    /// limits exceeded, the line names the one that needs the largest cut (so the
-    /// value it suggests passes every limit of the same knob), and offers the override
-    /// only when no hard limit (memory, disk) is exceeded.
+    /// limits exceeded, the line names a hard one (memory, disk) if any, else a soft
+    /// one, the one that needs the largest cut, and offers the override only when no
+    /// hard limit is exceeded.
     pub fn check(
         &self,
         limits: &Limits,
@@ -299,8 +302,15 @@ impl Estimate {
                     dir.display(),
                     bytes(free)
                 ),
-                self.steps_knob
-                    .advice(self.output_bytes as f64, free as f64),
+                if free == 0 {
+                    "write to another folder (--out)".to_string()
+                } else {
+                    format!(
+                        "write to another folder (--out) or {}",
+                        self.steps_knob
+                            .advice(self.output_bytes as f64, free as f64)
+                    )
+                },
             ));
         }
         if !force && self.steps_per_run > limits.max_steps_per_run {
@@ -341,11 +351,22 @@ impl Estimate {
                     self.describe(),
                     duration(limits.max_cpu_s)
                 ),
-                self.steps_knob.advice(self.cpu_s, limits.max_cpu_s),
+                match &self.cpu_knob {
+                    Some(k) => format!(
+                        "{}, or {}",
+                        self.steps_knob.advice(self.cpu_s, limits.max_cpu_s),
+                        k.advice(self.cpu_s, limits.max_cpu_s)
+                    ),
+                    None => self.steps_knob.advice(self.cpu_s, limits.max_cpu_s),
+                },
             ));
         }
+        // A hard limit must be met whatever else is done: it is named first.
         let hard = over.iter().any(|o| o.1);
-        let Some((_, _, reason, advice)) = over.into_iter().min_by(|a, b| a.0.total_cmp(&b.0))
+        let Some((_, _, reason, advice)) = over
+            .into_iter()
+            .filter(|o| o.1 || !hard)
+            .min_by(|a, b| a.0.total_cmp(&b.0))
         else {
             return Ok(());
         };
@@ -543,7 +564,11 @@ pub fn sweep(
     // One result row per point, in memory and in the CSV.
     e.memory_bytes = e.memory_bytes.saturating_add(runs.saturating_mul(256));
     e.output_bytes = runs.saturating_mul(128);
-    e.memory_knob = e.runs_knob.clone();
+    // The results grow with the points, the traces in flight with a run's steps.
+    if runs.saturating_mul(256) > e.memory_bytes / 2 {
+        e.memory_knob = e.runs_knob.clone();
+    }
+    e.cpu_knob = Some(e.runs_knob.clone());
     e
 }
 
@@ -635,10 +660,19 @@ pub fn identify_runs(
         .iter()
         .map(|&(n, _)| steps as f64 * (RIG_STEP_S + n as f64 * substeps * RIG_PARTICLE_SUBSTEP_S))
         .sum();
-    e.memory_knob = Knob::new("the largest count of --particles", largest as f64).integer();
+    let particles_knob = Knob::new("the largest count of --particles", largest as f64).integer();
     e.steps_knob = Knob::new("identify.drive_cycles", cfg.drive_cycles as f64)
         .integer()
         .or("or identify.settle_s, or raise identify.dt_s");
+    // The bed or the trace, whichever is larger, sets the memory.
+    e.memory_knob = if largest.saturating_mul(PARTICLE_BYTES) > trace_bytes(rows, 7) {
+        particles_knob.clone()
+    } else {
+        e.steps_knob.clone()
+    };
+    if largest > 0 {
+        e.cpu_knob = Some(particles_knob);
+    }
     e.runs_knob = Knob::new("--replicates", cfg.replicates as f64)
         .integer()
         .or("or give --particles fewer counts");

@@ -107,6 +107,15 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
     }
     let m = args.connected_mass_kg;
     let dir = out_dir(&args.out, &s);
+    // The rig's stepping for the largest count, before anything else is reported.
+    panel::rig::check_stepping(
+        &cfg,
+        &crate::dem::ParticlesConfig {
+            count: counts.iter().copied().max().unwrap_or(0),
+            ..s.particles.clone()
+        },
+    )
+    .with_context(|| format!("{origin}: the identification rig"))?;
     let threads = rayon::current_num_threads() as u64;
     let mut estimate = crate::budget::identify_runs(&s, &cfg, &counts, threads);
     estimate.force_flag = "--force-run";

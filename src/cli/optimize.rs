@@ -117,6 +117,13 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<()> {
             .or("or nsga2.max_generations"),
     );
     estimate.what = args.study.display().to_string();
+    // Parents and children with their evaluations, and the evaluation cache.
+    estimate.memory_bytes = estimate.memory_bytes.saturating_add(
+        evaluations
+            .saturating_add(2 * population)
+            .saturating_mul(512),
+    );
+    estimate.memory_knob = estimate.runs_knob.clone();
     check_budget(&estimate, args.force, None)?;
     let started = Instant::now();
     let progress = Reporter::count("optimize", max_generations as u64, "generations");

@@ -147,14 +147,22 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         estimate.runs = estimate.runs.saturating_add(e.runs);
         estimate.steps_total = estimate.steps_total.saturating_add(e.steps_total);
         estimate.steps_per_run = estimate.steps_per_run.max(e.steps_per_run);
-        estimate.memory_bytes = estimate.memory_bytes.max(e.memory_bytes);
+        // The traces in flight (the results are added below, for all curves).
+        let results = e.runs.saturating_mul(256);
+        estimate.memory_bytes = estimate
+            .memory_bytes
+            .max(e.memory_bytes.saturating_sub(results));
         estimate.output_bytes = estimate.output_bytes.saturating_add(e.output_bytes);
         estimate.cpu_s += e.cpu_s;
         estimate.trace_rows = estimate.trace_rows.max(e.trace_rows);
+        estimate.cpu_knob = e.cpu_knob;
     }
-    estimate.memory_bytes = estimate
-        .memory_bytes
-        .saturating_add(estimate.runs.saturating_mul(256));
+    // One result per point, in memory: with many points they set the memory.
+    let results = estimate.runs.saturating_mul(256);
+    estimate.memory_bytes = estimate.memory_bytes.saturating_add(results);
+    if results > estimate.memory_bytes / 2 {
+        estimate.memory_knob = estimate.runs_knob.clone();
+    }
     check_budget(&estimate, args.force, Some(dir.as_path()))?;
     let mut omegas = linspace(from, to, points);
     if let Some((i, n)) = shard {

@@ -5,6 +5,13 @@
 mod channels;
 mod cli_bad_input;
 mod cli_commands;
+mod cli_faults;
+mod cli_limits;
+mod cli_progress;
+mod cli_signals;
+mod cli_support;
+mod cli_threads;
+mod cli_watchdog;
 mod common;
 mod dem_contact_stiffness;
 mod dem_determinism;

@@ -54,7 +54,7 @@ fn sigint_leaves_a_complete_recording() {
     let output = child.wait_with_output().unwrap();
     let stderr = String::from_utf8_lossy(&output.stderr);
     assert_eq!(status.code(), Some(130), "stderr: {stderr}");
-    assert!(stderr.contains("interrupted"), "{stderr}");
+    assert!(stderr.contains("stopped by SIGINT"), "{stderr}");
     assert!(
         out.exists() && flipflow::output::temp_files_in(&dir).is_empty(),
         "finished and renamed"
