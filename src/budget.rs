@@ -145,7 +145,10 @@ pub fn free_disk_bytes(path: &Path) -> Option<u64> {
     }
     // SAFETY: statvfs returned 0, so it initialised `st`.
     let st = unsafe { st.assume_init() };
-    Some(st.f_bavail as u64 * st.f_frsize as u64)
+    // The field types differ between platforms (u32 on some 32-bit ones).
+    #[allow(clippy::unnecessary_cast)]
+    let (available, block) = (st.f_bavail as u64, st.f_frsize as u64);
+    Some(available.saturating_mul(block))
 }
 
 /// A quantity an estimate scales with, and what to change to lower it: the field or

@@ -332,7 +332,7 @@ impl Tray {
                 return RunEnd::Diverged(d.clone());
             }
             self.step();
-            if self.step % sample_every.max(1) == 0 {
+            if self.step.is_multiple_of(sample_every.max(1)) {
                 self.screening.sample(self.time_s());
             }
         }
