@@ -94,31 +94,10 @@ pub const RUN: &[Case] = &[
         &["--duration NaN", "positive"],
     ),
     (
-        "x-only",
-        &[
-            "{w}",
-            "--set",
-            "testbed.x_only=false",
-            "--out",
-            "{out}.mcap",
-        ],
+        "dt-coarse",
+        &["{w}", "--set", "testbed.dt_s=2e-3", "--out", "{out}.mcap"],
         1,
-        &["testbed.x_only", "x_only: true"],
-    ),
-    (
-        "substeps",
-        &[
-            "{w}",
-            "--set",
-            "testbed.solver_iterations=4",
-            "--out",
-            "{out}.mcap",
-        ],
-        1,
-        &[
-            "testbed.solver_iterations = 4",
-            "testbed.solver_iterations=1",
-        ],
+        &["testbed.dt_s = 0.002", "44.9 steps per excitation period"],
     ),
     (
         "full-disk",
@@ -128,29 +107,12 @@ pub const RUN: &[Case] = &[
     ),
 ];
 
-pub const RUN_LOADED: &[Case] = &[
-    (
-        "deck-dt",
-        &["{w}", "--set", "testbed.dt_s=1e-3", "--out", "{out}.mcap"],
-        1,
-        &["testbed.dt_s = 0.001", "set testbed.dt_s=4e-4 or smaller"],
-    ),
-    (
-        "deck-substeps",
-        &[
-            "{w}",
-            "--set",
-            "testbed.deck_solver_substeps=1",
-            "--out",
-            "{out}.mcap",
-        ],
-        1,
-        &[
-            "testbed.deck_solver_substeps = 1",
-            "testbed.deck_solver_substeps=3",
-        ],
-    ),
-];
+pub const RUN_LOADED: &[Case] = &[(
+    "duration-1e6",
+    &["{w}", "--duration", "1e6", "--out", "{out}.mcap"],
+    1,
+    &["estimated", "800 particles", "lower --duration (at most"],
+)];
 
 pub const SWEEP: &[Case] = &[
     (
@@ -478,4 +440,34 @@ fn optimize_fit_and_show_bad_inputs() {
         FIT_HYPERELASTIC,
     );
     check("show", &asset("README.md"), SHOW);
+}
+
+/// Temporary names carry the process id and a counter: four `lumped` runs writing the
+/// same files into one folder at the same time all succeed, and leave whole files and
+/// no temporary one (with one shared temporary name per file they would write into
+/// each other's, and all but one rename would fail).
+#[test]
+fn runs_writing_to_one_folder_at_once_do_not_collide() {
+    let dir = crate::cli_support::scratch("collide");
+    let out = dir.join("out");
+    let children: Vec<_> = (0..4)
+        .map(|_| {
+            std::process::Command::new(crate::cli_support::bin())
+                .args(["lumped", &world("baseline.ron"), "--out"])
+                .arg(&out)
+                .stdout(std::process::Stdio::null())
+                .stderr(std::process::Stdio::piped())
+                .spawn()
+                .unwrap()
+        })
+        .collect();
+    for c in children {
+        let o = c.wait_with_output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    }
+    assert!(crate::cli_support::temp_files_under(&dir).is_empty());
+    let rows = crate::cli_support::check_csv(&out.join("lumped.csv"), true);
+    assert_eq!(rows, 34_226, "one whole 6 s run at 512 steps per period");
+    crate::cli_support::check_mcap(&out.join("lumped.mcap"));
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -205,3 +205,30 @@ fn sigterm_finishes_an_identification() {
 fn sigint_finishes_an_identification() {
     identify_is_stopped_by("INT");
 }
+
+#[test]
+fn sigterm_keeps_the_points_a_sweep_finished() {
+    let dir = scratch("sig-sweep");
+    let out = dir.join("out");
+    let mut p = start(
+        &dir,
+        &[
+            "sweep",
+            &world("baseline.ron"),
+            "--omega",
+            "40:130:3000",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+    );
+    p.wait_for_line(" points (", START);
+    p.signal("TERM");
+    let (status, stdout, stderr) = p.finish(END);
+    assert_eq!(status.code(), Some(143), "{stderr:?}");
+    assert_stopped_line(&stderr, "TERM");
+    assert!(temp_files_under(&dir).is_empty());
+    assert!(stdout.contains("incomplete: "), "{stdout}");
+    let rows = check_csv(&out.join("sweep.csv"), false);
+    assert!(rows > 0 && rows < 3000, "{rows} points");
+    let _ = std::fs::remove_dir_all(&dir);
+}
