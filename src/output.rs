@@ -57,10 +57,10 @@ pub fn temp_files_in(dir: &Path) -> Vec<PathBuf> {
 impl AtomicFile {
     /// Start writing `dest`; its folder is created if missing.
     pub fn create(dest: &Path) -> io::Result<Self> {
-        if let Some(dir) = dest.parent() {
-            if !dir.as_os_str().is_empty() {
-                fs::create_dir_all(dir)?;
-            }
+        if let Some(dir) = dest.parent()
+            && !dir.as_os_str().is_empty()
+        {
+            fs::create_dir_all(dir)?;
         }
         let tmp = temp_path_for(dest);
         let file = File::create(&tmp)?;
@@ -110,10 +110,10 @@ pub fn with_temp_path<T, E>(dest: &Path, render: impl FnOnce(&Path) -> Result<T,
 where
     E: From<io::Error>,
 {
-    if let Some(dir) = dest.parent() {
-        if !dir.as_os_str().is_empty() {
-            fs::create_dir_all(dir)?;
-        }
+    if let Some(dir) = dest.parent()
+        && !dir.as_os_str().is_empty()
+    {
+        fs::create_dir_all(dir)?;
     }
     let tmp = temp_path_for(dest);
     match render(&tmp) {
