@@ -3,11 +3,11 @@
 //! Residuals: r_mk = (P_model(λ_k) − P_k)/‖P‖_m for every point k of every mode m, so
 //! the objective Σ r² = Σ_m e_m² (see [`super::mode_data`] for the error measure).
 //!
-//! Every model's stress is linear in its moduli, so the fit is separable (variable
-//! projection): for given non-linear parameters (Ogden α_i, Arruda–Boyce λ_m) the
-//! moduli solve a linear least-squares problem exactly (SVD), and Levenberg–Marquardt
-//! (the `levenberg-marquardt` crate, MINPACK's algorithm) searches the non-linear
-//! parameters only, on that projected residual, with a central-difference Jacobian.
+//! Every model's stress is linear in its moduli, so the fit is separable and solved by
+//! [`super::least_squares`]: for given non-linear parameters (Ogden α_i, Arruda–Boyce
+//! λ_m) the moduli solve a linear least-squares problem exactly (SVD), and
+//! Levenberg–Marquardt searches the non-linear parameters only, on that projected
+//! residual (variable projection).
 //! Starts: the non-linear parameters are drawn [`FitOptions::draws_per_parameter`]
 //! times per parameter from a seeded ChaCha8 generator (|α| in [0.3, 16], ln λ_m
 //! uniform over [1.05, 30]); the [`FitOptions::polish`] draws of lowest cost are
@@ -16,18 +16,18 @@
 //! ln λ_m (stays positive), α_i as they are.
 //!
 //! ## References
+//! - Golub, G., Pereyra, V., Separable nonlinear least squares: the variable projection
+//!   method and its applications, Inverse Problems 19 (2003) R1.
 //! - Moré, J.J., The Levenberg–Marquardt algorithm: implementation and theory, Lecture
 //!   Notes in Mathematics 630 (1978) 105.
-//! - Golub, G., Pereyra, V., Separable nonlinear least squares, Inverse Problems 19
-//!   (2003) R1 (linear parameters solved exactly for each non-linear draw).
 
-use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
-use nalgebra::{DMatrix, DVector, Dyn, Owned};
+use nalgebra::{DMatrix, DVector};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::error::FitError;
 use super::kind::ModelKind;
+use super::least_squares::{LmOptions, Separable, fit_separable, project};
 use super::mode_data::{ModeData, Stability, drucker_check};
 use super::model::{HyperelasticModel, Mode, ParamKind};
 
@@ -41,10 +41,6 @@ pub const LOCKING_STRETCH_RANGE: (f64, f64) = (1.05, 30.0);
 /// neo-Hooke (relative size 3/(5λ_m²) and smaller) are below 1e-6: a fit at this cap
 /// means the data want no locking, and Arruda–Boyce has reduced to neo-Hooke.
 pub const LOCKING_STRETCH_MAX: f64 = 1000.0;
-/// Relative step of the finite-difference Jacobian.
-const FD_STEP_REL: f64 = 1e-6;
-/// Residual used in place of a non-finite one, so the optimizer rejects the step.
-const NON_FINITE_RESIDUAL: f64 = 1.0e3;
 
 /// Settings of a fit.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -93,14 +89,21 @@ pub struct FitResult {
     pub starts: usize,
 }
 
+/// The hyperelastic fit as a separable problem: θ are the non-linear parameters
+/// (α_i as they are, ln λ_m), the linear ones the moduli divided by the data's RMS
+/// stress, and A(θ)'s column j the normalised stresses with modulus j at that scale.
 struct Problem<'a> {
-    model: Box<dyn HyperelasticModel>,
+    template: Box<dyn HyperelasticModel>,
     data: &'a [ModeData],
     norms: Vec<f64>,
     kinds: Vec<ParamKind>,
     scale_pa: f64,
-    x: DVector<f64>,
+    targets: DVector<f64>,
     rows: usize,
+    /// Indices of the moduli in the parameter vector.
+    linear: Vec<usize>,
+    /// Indices of the non-linear parameters.
+    nonlinear: Vec<usize>,
 }
 
 impl<'a> Problem<'a> {
@@ -112,174 +115,88 @@ impl<'a> Problem<'a> {
             .collect();
         let rms = (all.iter().map(|s| s * s).sum::<f64>() / all.len().max(1) as f64).sqrt();
         let kinds = template.parameter_kinds();
-        let mut p = Self {
-            model: template.clone_box(),
+        let norms: Vec<f64> = data.iter().map(ModeData::stress_norm_pa).collect();
+        let targets = DVector::from_iterator(
+            rows,
+            data.iter()
+                .zip(&norms)
+                .flat_map(|(d, n)| d.stress_pa.iter().map(move |s| s / n)),
+        );
+        let (linear, nonlinear) = (0..kinds.len()).partition(|&i| kinds[i] == ParamKind::ModulusPa);
+        Self {
+            template: template.clone_box(),
             data,
-            norms: data.iter().map(ModeData::stress_norm_pa).collect(),
-            x: DVector::zeros(kinds.len()),
+            norms,
             kinds,
             scale_pa: if rms > 0.0 { rms } else { 1.0 },
+            targets,
             rows,
-        };
-        p.x = p.to_x(&template.parameters());
+            linear,
+            nonlinear,
+        }
+    }
+
+    /// The model's parameters (SI) for non-linear `theta` and scaled moduli `moduli`.
+    fn parameters(&self, theta: &[f64], moduli: &[f64]) -> Vec<f64> {
+        let mut p = vec![0.0; self.kinds.len()];
+        for (&i, &m) in self.linear.iter().zip(moduli) {
+            p[i] = m * self.scale_pa;
+        }
+        for (&i, &v) in self.nonlinear.iter().zip(theta) {
+            p[i] = match self.kinds[i] {
+                ParamKind::LockingStretch => v.min(LOCKING_STRETCH_MAX.ln()).exp(),
+                _ => v,
+            };
+        }
         p
     }
 
-    fn to_params(&self, x: &DVector<f64>) -> Vec<f64> {
-        self.kinds
-            .iter()
-            .zip(x.iter())
-            .map(|(k, &v)| match k {
-                ParamKind::ModulusPa => v * self.scale_pa,
-                ParamKind::Exponent => v,
-                ParamKind::LockingStretch => v.min(LOCKING_STRETCH_MAX.ln()).exp(),
-            })
-            .collect()
-    }
-
-    fn to_x(&self, p: &[f64]) -> DVector<f64> {
-        DVector::from_iterator(
-            p.len(),
-            self.kinds.iter().zip(p).map(|(k, &v)| match k {
-                ParamKind::ModulusPa => v / self.scale_pa,
-                ParamKind::Exponent => v,
-                ParamKind::LockingStretch => v.ln(),
-            }),
-        )
-    }
-
-    /// Normalized model stresses at all points for parameter vector `p`.
-    fn stresses(&self, model: &mut Box<dyn HyperelasticModel>, p: &[f64]) -> DVector<f64> {
-        model.set_parameters(p);
-        let mut out = DVector::zeros(self.rows);
+    /// Normalised model stresses at all points into column `col` of `a`.
+    fn stresses_into(&self, model: &mut dyn HyperelasticModel, a: &mut DMatrix<f64>, col: usize) {
         let mut r = 0;
         for (d, n) in self.data.iter().zip(&self.norms) {
             for &l in &d.stretch {
-                out[r] = model.nominal_stress_pa(d.mode, l) / n;
+                a[(r, col)] = model.nominal_stress_pa(d.mode, l) / n;
                 r += 1;
             }
         }
-        out
-    }
-
-    fn targets(&self) -> DVector<f64> {
-        let it = self
-            .data
-            .iter()
-            .zip(&self.norms)
-            .flat_map(|(d, n)| d.stress_pa.iter().map(move |s| s / n));
-        DVector::from_iterator(self.rows, it)
-    }
-
-    fn residuals_at(&self, x: &DVector<f64>) -> DVector<f64> {
-        let mut m = self.model.clone_box();
-        let mut r = self.stresses(&mut m, &self.to_params(x)) - self.targets();
-        r.iter_mut()
-            .filter(|v| !v.is_finite())
-            .for_each(|v| *v = NON_FINITE_RESIDUAL);
-        r
-    }
-
-    /// For fixed non-linear parameters in `x`, the moduli minimizing the residuals
-    /// (linear least squares); returns the completed `x` and its cost Σr².
-    fn solve_moduli(&self, mut x: DVector<f64>) -> (DVector<f64>, f64) {
-        let lin: Vec<usize> = (0..self.kinds.len())
-            .filter(|&i| self.kinds[i] == ParamKind::ModulusPa)
-            .collect();
-        let mut m = self.model.clone_box();
-        let mut a = DMatrix::zeros(self.rows, lin.len());
-        for (c, &j) in lin.iter().enumerate() {
-            let mut xj = x.clone();
-            lin.iter().for_each(|&i| xj[i] = 0.0);
-            xj[j] = 1.0;
-            a.set_column(c, &self.stresses(&mut m, &self.to_params(&xj)));
-        }
-        let b = self.targets();
-        if let Ok(c) = a.clone().svd(true, true).solve(&b, 1e-12) {
-            for (ci, &j) in lin.iter().enumerate() {
-                x[j] = c[ci];
-            }
-        }
-        let cost = self.residuals_at(&x).norm_squared();
-        (
-            x,
-            if cost.is_finite() {
-                cost
-            } else {
-                f64::INFINITY
-            },
-        )
     }
 }
 
-/// The variable-projection problem handed to Levenberg–Marquardt: its parameters are
-/// the non-linear ones only; for each, the moduli are solved exactly.
-struct Projected<'p, 'a> {
-    problem: &'p Problem<'a>,
-    nonlinear: Vec<usize>,
-    base: DVector<f64>,
-    x: DVector<f64>,
-}
-
-impl Projected<'_, '_> {
-    /// The full internal vector (moduli solved) for non-linear values `x`.
-    fn full(&self, x: &DVector<f64>) -> DVector<f64> {
-        let mut f = self.base.clone();
-        for (k, &i) in self.nonlinear.iter().enumerate() {
-            f[i] = x[k];
+impl Separable for Problem<'_> {
+    fn targets(&self) -> &DVector<f64> {
+        &self.targets
+    }
+    fn basis(&self, theta: &[f64]) -> DMatrix<f64> {
+        let mut model = self.template.clone_box();
+        let mut a = DMatrix::zeros(self.rows, self.linear.len());
+        let mut unit = vec![0.0; self.linear.len()];
+        for c in 0..self.linear.len() {
+            unit.iter_mut().for_each(|u| *u = 0.0);
+            unit[c] = 1.0;
+            model.set_parameters(&self.parameters(theta, &unit));
+            self.stresses_into(model.as_mut(), &mut a, c);
         }
-        self.problem.solve_moduli(f).0
-    }
-    fn residuals_at(&self, x: &DVector<f64>) -> DVector<f64> {
-        self.problem.residuals_at(&self.full(x))
+        a
     }
 }
 
-impl LeastSquaresProblem<f64, Dyn, Dyn> for Projected<'_, '_> {
-    type ResidualStorage = Owned<f64, Dyn>;
-    type JacobianStorage = Owned<f64, Dyn, Dyn>;
-    type ParameterStorage = Owned<f64, Dyn>;
-
-    fn set_params(&mut self, x: &DVector<f64>) {
-        self.x.copy_from(x);
-    }
-    fn params(&self) -> DVector<f64> {
-        self.x.clone()
-    }
-    fn residuals(&self) -> Option<DVector<f64>> {
-        Some(self.residuals_at(&self.x))
-    }
-    fn jacobian(&self) -> Option<DMatrix<f64>> {
-        // Central differences of the projected residual (the moduli re-solved at each
-        // evaluation), which is the Jacobian variable projection needs.
-        let n = self.x.len();
-        let mut j = DMatrix::zeros(self.problem.rows, n);
-        for k in 0..n {
-            let h = FD_STEP_REL * self.x[k].abs().max(1.0);
-            let (mut xp, mut xm) = (self.x.clone(), self.x.clone());
-            xp[k] += h;
-            xm[k] -= h;
-            let col = (self.residuals_at(&xp) - self.residuals_at(&xm)) / (2.0 * h);
-            j.set_column(k, &col);
-        }
-        Some(j)
-    }
-}
-
-fn draw_nonlinear(kinds: &[ParamKind], x: &mut DVector<f64>, rng: &mut ChaCha8Rng) {
-    for (i, k) in kinds.iter().enumerate() {
-        match k {
-            ParamKind::ModulusPa => {}
+/// Draw the non-linear parameters θ of a start, in parameter order.
+fn draw_nonlinear(kinds: &[ParamKind], rng: &mut ChaCha8Rng) -> Vec<f64> {
+    kinds
+        .iter()
+        .filter_map(|k| match k {
+            ParamKind::ModulusPa => None,
             ParamKind::Exponent => {
                 let mag = rng.random_range(EXPONENT_MIN_ABS..EXPONENT_MAX_ABS);
-                x[i] = if rng.random::<bool>() { mag } else { -mag };
+                Some(if rng.random::<bool>() { mag } else { -mag })
             }
             ParamKind::LockingStretch => {
                 let (a, b) = LOCKING_STRETCH_RANGE;
-                x[i] = rng.random_range(a.ln()..b.ln());
+                Some(rng.random_range(a.ln()..b.ln()))
             }
-        }
-    }
+        })
+        .collect()
 }
 
 /// Fit one model (starting from `template`'s family) to `data`.
@@ -306,65 +223,44 @@ pub fn fit_model(
         });
     }
     let problem = Problem::new(template, data);
-    let n_nonlinear = problem
-        .kinds
-        .iter()
-        .filter(|k| **k != ParamKind::ModulusPa)
-        .count();
+    let n_nonlinear = problem.nonlinear.len();
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
     let draws = if n_nonlinear == 0 {
         1
     } else {
         opts.draws_per_parameter * n_nonlinear
     };
-    let mut candidates: Vec<(f64, DVector<f64>)> = (0..draws)
+    let mut candidates: Vec<(f64, Vec<f64>)> = (0..draws)
         .map(|_| {
-            let mut x = problem.x.clone();
-            draw_nonlinear(&problem.kinds, &mut x, &mut rng);
-            let (x, cost) = problem.solve_moduli(x);
-            (cost, x)
+            let theta = draw_nonlinear(&problem.kinds, &mut rng);
+            (project(&problem, &theta).cost, theta)
         })
         .collect();
     candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let nonlinear: Vec<usize> = (0..problem.kinds.len())
-        .filter(|&i| problem.kinds[i] != ParamKind::ModulusPa)
-        .collect();
-    let polish = if nonlinear.is_empty() {
-        1
+    let polish = if n_nonlinear == 0 {
+        0
     } else {
         opts.polish.max(1)
     };
-    let mut best: Option<(f64, DVector<f64>)> = None;
-    let mut starts = 0;
-    for (cost0, x0) in candidates.into_iter().take(polish) {
-        if nonlinear.is_empty() {
-            best = Some((cost0, x0));
-            break;
-        }
-        starts += 1;
-        let start = Projected {
-            problem: &problem,
-            x: DVector::from_iterator(nonlinear.len(), nonlinear.iter().map(|&i| x0[i])),
-            nonlinear: nonlinear.clone(),
-            base: x0.clone(),
-        };
-        let (done, _report) = LevenbergMarquardt::new().minimize(start);
-        let x = done.full(&done.x);
-        let cost = problem.residuals_at(&x).norm_squared();
-        let (cost, x) = if cost.is_finite() && cost <= cost0 {
-            (cost, x)
-        } else {
-            (cost0, x0)
-        };
-        if cost.is_finite() && best.as_ref().is_none_or(|b| cost < b.0) {
-            best = Some((cost, x));
+    let mut best: Option<(f64, Vec<f64>)> = None;
+    if n_nonlinear == 0 {
+        best = candidates.into_iter().next().filter(|c| c.0.is_finite());
+    } else {
+        for (_, theta0) in candidates.into_iter().take(polish) {
+            let fit = fit_separable(&problem, &theta0, &LmOptions::default());
+            let cost = fit.projection.cost;
+            if cost.is_finite() && best.as_ref().is_none_or(|b| cost < b.0) {
+                best = Some((cost, fit.nonlinear.as_slice().to_vec()));
+            }
         }
     }
-    let (_, x) = best.ok_or_else(|| FitError::NoConvergence {
+    let starts = polish.min(draws);
+    let (_, theta) = best.ok_or_else(|| FitError::NoConvergence {
         model: template.name(),
     })?;
+    let moduli = project(&problem, &theta).linear;
     let mut model = template.clone_box();
-    model.set_parameters(&problem.to_params(&x));
+    model.set_parameters(&problem.parameters(&theta, moduli.as_slice()));
     let errors: Vec<ModeError> = data
         .iter()
         .map(|d| ModeError {

@@ -25,6 +25,7 @@ pub mod error;
 pub mod fit;
 pub mod invariants;
 pub mod kind;
+pub mod least_squares;
 pub mod mode_data;
 pub mod model;
 pub mod mooney_rivlin;

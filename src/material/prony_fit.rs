@@ -7,24 +7,28 @@
 //! error of F(0). c is reported. Residuals are c·g_R(t_k) − g_R,data(t_k); the error
 //! reported is their RMS, in units of g_R.
 //!
-//! Given the relaxation times the model is linear in (c, c·g_i), so starts draw
-//! ln τ_i uniformly over [t_min/2, 2·t_max] (seeded ChaCha8; t_min is the first
-//! positive time), solve the linear part by least squares, and Levenberg–Marquardt
-//! refines the best few in (c, g_i, ln τ_i). The terms are returned sorted by τ.
+//! Given the relaxation times the model is linear in (c, c·g_i), so the fit is separable
+//! and solved by [`super::least_squares`]: starts draw ln τ_i uniformly over
+//! [t_min/2, 2·t_max] (seeded ChaCha8; t_min is the first positive time), the linear
+//! part is solved exactly by least squares for any τ_i, and Levenberg–Marquardt refines
+//! the ln τ_i of the best few starts on that projected residual (variable projection).
+//! The terms are returned sorted by τ.
 //!
 //! ## References
 //! - The paper, §2.2, Eqs. 7–9 and Table 2.
+//! - Golub, G., Pereyra, V., Separable nonlinear least squares: the variable projection
+//!   method and its applications, Inverse Problems 19 (2003) R1.
 //! - Park, S.W., Schapery, R.A., Methods of interconversion between linear viscoelastic
 //!   material functions, Int. J. Solids Struct. 36 (1999) 1653.
 
-use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
-use nalgebra::{DMatrix, DVector, Dyn, Owned};
+use nalgebra::{DMatrix, DVector};
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::data::RelaxationCurve;
 use super::error::FitError;
 use super::fit::FitOptions;
+use super::least_squares::{LmOptions, Separable, SeparableFit, fit_separable, project};
 use super::prony::PronySeries;
 use super::spec::PronyTerm;
 
@@ -41,95 +45,52 @@ pub struct PronyFit {
     pub amplitude: f64,
 }
 
+/// The Prony fit as a separable problem: θ_i = ln τ_i; linear parameters (c, c·g_i)
+/// with A(θ) = [1, −(1 − e^(−t/τ_i))…], since c·g_R(t) = c − Σ (c·g_i)(1 − e^(−t/τ_i)).
 struct Problem<'a> {
     t: &'a [f64],
-    g: &'a [f64],
-    x: DVector<f64>,
+    g: DVector<f64>,
 }
 
 impl Problem<'_> {
-    fn series(x: &DVector<f64>) -> PronySeries {
-        PronySeries::new(
-            x.as_slice()[1..]
-                .chunks_exact(2)
-                .map(|c| PronyTerm {
-                    g: c[0],
-                    tau_s: c[1].exp(),
-                })
-                .collect(),
-        )
+    /// The series and level c for relaxation times ln τ = `theta` and linear
+    /// parameters `linear` = (c, c·g_i).
+    fn series(theta: &[f64], linear: &[f64]) -> (PronySeries, f64) {
+        let c = linear[0];
+        let terms = theta
+            .iter()
+            .zip(&linear[1..])
+            .map(|(&ln_tau, &cg)| PronyTerm {
+                g: cg / c,
+                tau_s: ln_tau.exp(),
+            })
+            .collect();
+        (PronySeries::new(terms), c)
     }
-    fn residuals_at(&self, x: &DVector<f64>) -> DVector<f64> {
-        let s = Self::series(x);
+    /// c·g_R(t_k) − g_R,data(t_k).
+    fn residuals(&self, series: &PronySeries, c: f64) -> DVector<f64> {
         DVector::from_iterator(
             self.t.len(),
-            self.t.iter().zip(self.g).map(|(&t, &g)| {
-                let r = x[0] * s.g_r(t) - g;
-                if r.is_finite() { r } else { 1.0e3 }
-            }),
-        )
-    }
-    /// Best c and g_i for the ln τ_i in `x` (linear: data = c − Σ (c·g_i) φ_i(t)),
-    /// and the cost.
-    fn solve_g(&self, mut x: DVector<f64>) -> (DVector<f64>, f64) {
-        let n = x.len() / 2;
-        let a = DMatrix::from_fn(self.t.len(), n + 1, |r, c| {
-            if c == 0 {
-                1.0
-            } else {
-                -(1.0 - (-self.t[r] / x[2 * c].exp()).exp())
-            }
-        });
-        let b = DVector::from_column_slice(self.g);
-        if let Ok(sol) = a.svd(true, true).solve(&b, 1e-12) {
-            x[0] = sol[0];
-            for i in 0..n {
-                x[1 + 2 * i] = sol[1 + i] / sol[0];
-            }
-        }
-        let cost = self.residuals_at(&x).norm_squared();
-        (
-            x,
-            if cost.is_finite() {
-                cost
-            } else {
-                f64::INFINITY
-            },
+            self.t
+                .iter()
+                .zip(self.g.iter())
+                .map(|(&t, &g)| c * series.g_r(t) - g),
         )
     }
 }
 
-impl LeastSquaresProblem<f64, Dyn, Dyn> for Problem<'_> {
-    type ResidualStorage = Owned<f64, Dyn>;
-    type JacobianStorage = Owned<f64, Dyn, Dyn>;
-    type ParameterStorage = Owned<f64, Dyn>;
-    fn set_params(&mut self, x: &DVector<f64>) {
-        self.x.copy_from(x);
+impl Separable for Problem<'_> {
+    fn targets(&self) -> &DVector<f64> {
+        &self.g
     }
-    fn params(&self) -> DVector<f64> {
-        self.x.clone()
-    }
-    fn residuals(&self) -> Option<DVector<f64>> {
-        Some(self.residuals_at(&self.x))
-    }
-    fn jacobian(&self) -> Option<DMatrix<f64>> {
-        // Analytic: ∂r/∂c = g_R, ∂r/∂g_i = −c(1 − e^(−t/τ_i)),
-        // ∂r/∂ln τ_i = c·g_i (t/τ_i) e^(−t/τ_i).
-        let s = Self::series(&self.x);
-        let c0 = self.x[0];
-        Some(DMatrix::from_fn(self.t.len(), self.x.len(), |r, c| {
+    fn basis(&self, theta: &[f64]) -> DMatrix<f64> {
+        DMatrix::from_fn(self.t.len(), theta.len() + 1, |r, c| {
             if c == 0 {
-                return s.g_r(self.t[r]);
-            }
-            let i = (c - 1) / 2;
-            let (g, tau) = (self.x[1 + 2 * i], self.x[2 + 2 * i].exp());
-            let e = (-self.t[r] / tau).exp();
-            if c % 2 == 1 {
-                -c0 * (1.0 - e)
+                1.0
             } else {
-                c0 * g * self.t[r] / tau * e
+                -(1.0 - (-self.t[r] / theta[c - 1].exp()).exp())
             }
-        }))
+        })
     }
 }
 
@@ -150,8 +111,7 @@ pub fn fit_prony(
     }
     let p = Problem {
         t: &curve.time_s,
-        g: &curve.g_r,
-        x: DVector::zeros(2 * terms + 1),
+        g: DVector::from_column_slice(&curve.g_r),
     };
     let t_max = curve
         .time_s
@@ -167,40 +127,32 @@ pub fn fit_prony(
         .unwrap_or(t_max);
     let (lo, hi) = ((0.5 * t_min).ln(), (2.0 * t_max).ln());
     let mut rng = ChaCha8Rng::seed_from_u64(opts.seed);
-    let mut cands: Vec<(f64, DVector<f64>)> = (0..opts.draws_per_parameter * terms)
+    let mut cands: Vec<(f64, Vec<f64>)> = (0..opts.draws_per_parameter * terms)
         .map(|_| {
-            let mut x = DVector::zeros(2 * terms + 1);
-            for i in 0..terms {
-                x[2 + 2 * i] = rng.random_range(lo..hi);
-            }
-            let (x, c) = p.solve_g(x);
-            (c, x)
+            let theta: Vec<f64> = (0..terms).map(|_| rng.random_range(lo..hi)).collect();
+            (project(&p, &theta).cost, theta)
         })
         .collect();
     cands.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let mut best: Option<(f64, DVector<f64>)> = None;
-    for (c0, x0) in cands.into_iter().take(opts.polish.max(1)) {
-        let q = Problem { x: x0.clone(), ..p };
-        let (q, _) = LevenbergMarquardt::new().minimize(q);
-        let c = q.residuals_at(&q.x).norm_squared();
-        let (c, x) = if c.is_finite() && c <= c0 {
-            (c, q.x)
-        } else {
-            (c0, x0)
-        };
-        if c.is_finite() && best.as_ref().is_none_or(|b| c < b.0) {
-            best = Some((c, x));
+    let mut best: Option<(f64, SeparableFit)> = None;
+    for (_, theta0) in cands.into_iter().take(opts.polish.max(1)) {
+        let fit = fit_separable(&p, &theta0, &LmOptions::default());
+        let cost = fit.projection.cost;
+        if cost.is_finite() && best.as_ref().is_none_or(|b| cost < b.0) {
+            best = Some((cost, fit));
         }
     }
-    let (_, x) = best.ok_or_else(|| FitError::NoConvergence {
+    let (_, fit) = best.ok_or_else(|| FitError::NoConvergence {
         model: format!("prony{terms}"),
     })?;
-    let r = p.residuals_at(&x);
+    let (series, amplitude) =
+        Problem::series(fit.nonlinear.as_slice(), fit.projection.linear.as_slice());
+    let r = p.residuals(&series, amplitude);
     Ok(PronyFit {
-        series: Problem::series(&x).sorted(),
+        series: series.sorted(),
         rms_error: (r.norm_squared() / n as f64).sqrt(),
         max_abs_error: r.amax(),
-        amplitude: x[0],
+        amplitude,
     })
 }
 
