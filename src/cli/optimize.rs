@@ -10,6 +10,7 @@ use clap::Args;
 
 use super::common::{print_json, progress};
 use crate::lumped;
+use crate::numeric::linspace;
 use crate::optimize::dynamic_stiffness::dynamic_stiffness_curve;
 use crate::optimize::spring_design::{
     PAPER_BASELINE_GAMMA_PCT, PAPER_PARETO_GAMMA_PCT, SpringAssessment, SpringDesign,
@@ -379,9 +380,7 @@ fn write_outputs(
 
     // Fig. 19: dynamic stiffness of one spring against amplitude at the scenario's ω.
     let (lo, hi, n) = STIFFNESS_AMPLITUDES_MM;
-    let amplitudes: Vec<f64> = (0..n)
-        .map(|k| (lo + (hi - lo) * k as f64 / (n - 1) as f64) * 1e-3)
-        .collect();
+    let amplitudes: Vec<f64> = linspace(lo, hi, n).iter().map(|mm| mm * 1e-3).collect();
     let omega = s.machine.exciter.omega_rad_s;
     let curve = |poly: &[f64]| -> anyhow::Result<Vec<(f64, f64)>> {
         let mut springs = s.machine.shear_springs.clone();

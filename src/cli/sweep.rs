@@ -9,7 +9,8 @@ use anyhow::{Context, bail};
 use clap::Args;
 
 use super::common::{ScenarioArgs, out_dir, print_json, progress};
-use crate::lumped::sweep::{SweepPoint, linspace, sweep};
+use crate::lumped::sweep::{SweepPoint, sweep};
+use crate::numeric::linspace;
 use crate::output::AtomicFile;
 use crate::plot::{Chart, Series, save_png_grid};
 

@@ -62,6 +62,4 @@ pub use params::{
 pub use profile::STAGE_TIMES_ENABLED;
 pub use screening::{ClassTally, ScreeningCounter, ScreeningSummary};
 pub use spawn::{MAX_TRIES, SpawnedParticle, class_counts, spawn_particles, sphere_volume};
-pub use tray::{
-    DEFAULT_AMPLITUDE_M, DEFAULT_DT_S, DEFAULT_OMEGA_RAD_S, GRAVITY_M_S2, Tray, TrayConfig,
-};
+pub use tray::{DEFAULT_AMPLITUDE_M, DEFAULT_DT_S, DEFAULT_OMEGA_RAD_S, Tray, TrayConfig};

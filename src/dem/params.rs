@@ -136,7 +136,7 @@ pub fn particle_body(center_m: [f64; 3]) -> RigidBodyBuilder {
 /// An empty world with gravity (−y) and [`particle_integration_parameters`].
 pub fn particle_world(dt_s: f64, min_radius_m: f64, max_speed_m_s: f64) -> PhysicsWorld {
     PhysicsWorld {
-        gravity: Vector::new(0.0, -super::GRAVITY_M_S2, 0.0),
+        gravity: Vector::new(0.0, -crate::constants::GRAVITY_M_S2, 0.0),
         integration_parameters: particle_integration_parameters(dt_s, min_radius_m, max_speed_m_s),
         ..PhysicsWorld::default()
     }

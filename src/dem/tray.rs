@@ -16,8 +16,6 @@ use super::{
 };
 use crate::scenario::{PAPER_PANEL_SPAN_M, PAPER_PANEL_WIDTH_M, PAPER_PARTICLE_COUNT};
 
-/// Standard gravity, m/s², along −y.
-pub const GRAVITY_M_S2: f64 = 9.81;
 /// Vibration amplitude of the deck, m: the paper's loaded-panel target x2 = 9.58 mm.
 pub const DEFAULT_AMPLITUDE_M: f64 = 9.58e-3;
 /// Excitation frequency, rad/s (the paper's 70 rad/s operating point).
@@ -112,7 +110,7 @@ impl Tray {
             ip.length_unit = l;
         }
         let mut world = PhysicsWorld {
-            gravity: Vector::new(0.0, -GRAVITY_M_S2, 0.0),
+            gravity: Vector::new(0.0, -crate::constants::GRAVITY_M_S2, 0.0),
             integration_parameters: ip,
             ..PhysicsWorld::default()
         };

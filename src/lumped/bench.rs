@@ -4,7 +4,8 @@ use crate::bench::{Figure, median_seconds};
 use crate::scenario::{FractionalMethod, Scenario};
 
 use super::simulate;
-use super::sweep::{linspace, sweep};
+use super::sweep::sweep;
+use crate::numeric::linspace;
 
 /// The lumped figures: one 6 s baseline run at 512 steps per period (fast and
 /// reference fractional methods) and a 91-point sweep on all cores.

@@ -33,17 +33,6 @@ pub struct SweepPoint {
     pub complexity: usize,
 }
 
-/// `n` evenly spaced values from `from` to `to` inclusive.
-pub fn linspace(from: f64, to: f64, n: usize) -> Vec<f64> {
-    match n {
-        0 => vec![],
-        1 => vec![from],
-        _ => (0..n)
-            .map(|i| from + (to - from) * i as f64 / (n - 1) as f64)
-            .collect(),
-    }
-}
-
 /// Run `base` at every ω of `omegas` in parallel; `on_done` is called after each point.
 pub fn sweep(
     base: &Scenario,

@@ -79,7 +79,7 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
     let stroke = panel.end_wall_stroke_m;
     let particles = &scenario.particles;
     let mut deck_world = PhysicsWorld {
-        gravity: Vector::new(0.0, -crate::testbed::GRAVITY_M_S2, 0.0),
+        gravity: Vector::new(0.0, -crate::constants::GRAVITY_M_S2, 0.0),
         integration_parameters: crate::dem::particle_integration_parameters(
             dt,
             particles.min_radius_m(),

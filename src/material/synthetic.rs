@@ -14,12 +14,13 @@
 
 use std::path::{Path, PathBuf};
 
-use rand::{RngExt, SeedableRng};
+use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::model::{HyperelasticModel, Mode};
 use super::ogden::{Ogden, PA_PER_MPA};
 use super::prony::PronySeries;
+use crate::numeric::{linspace, standard_normal};
 
 /// Base seed of the sample data.
 pub const SYNTHETIC_SEED: u64 = 20_240_601;
@@ -42,17 +43,9 @@ pub const RELAXATION_SHEAR_STRAIN: f64 = 0.2;
 /// Relaxation record: t = 0, then this many log-spaced times from 0.5 s to 3 h.
 pub const RELAXATION_TIMES: (f64, f64, usize) = (0.5, 10_800.0, 80);
 
-/// A standard normal deviate (Box–Muller).
-pub fn normal(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = 1.0 - rng.random::<f64>();
-    let u2: f64 = rng.random::<f64>();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-}
-
-fn linspace((a, b, n): (f64, f64, usize)) -> Vec<f64> {
-    (0..n)
-        .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
-        .collect()
+/// The grid of a `(from, to, points)` constant above.
+fn grid((a, b, n): (f64, f64, usize)) -> Vec<f64> {
+    linspace(a, b, n)
 }
 
 /// CSV text of `model`'s nominal stress in `mode` at engineering `strains`, with
@@ -74,7 +67,10 @@ pub fn stress_csv(
     );
     for &e in strains {
         let p = model.nominal_stress_pa(mode, 1.0 + e) / PA_PER_MPA;
-        s += &format!("{e:.4},{:.6}\n", p * (1.0 + eta * normal(&mut rng)));
+        s += &format!(
+            "{e:.4},{:.6}\n",
+            p * (1.0 + eta * standard_normal(&mut rng))
+        );
     }
     s
 }
@@ -94,7 +90,7 @@ pub fn relaxation_csv(
          time_s,force_n\n"
     );
     for &t in times_s {
-        let f = f0_n * (series.g_r(t) + rel_noise * normal(&mut rng));
+        let f = f0_n * (series.g_r(t) + rel_noise * standard_normal(&mut rng));
         s += &format!("{t:.4},{f:.5}\n");
     }
     s
@@ -104,14 +100,14 @@ pub fn relaxation_csv(
 pub fn relaxation_times() -> Vec<f64> {
     let (a, b, n) = RELAXATION_TIMES;
     std::iter::once(0.0)
-        .chain((0..n).map(|i| (a.ln() + (b.ln() - a.ln()) * i as f64 / (n - 1) as f64).exp()))
+        .chain(linspace(a.ln(), b.ln(), n).into_iter().map(f64::exp))
         .collect()
 }
 
 /// The five sample files: (file name, CSV text).
 pub fn sample_files() -> Vec<(&'static str, String)> {
     let m = Ogden::table1();
-    let comp: Vec<f64> = linspace(COMPRESSION_STRAINS);
+    let comp: Vec<f64> = grid(COMPRESSION_STRAINS);
     // Eq. 8 read backwards: F0 = G0·2ab·γ with G0 = μ0 of Table 1.
     let (a, b) = RELAXATION_FACE_M;
     let f0 = m.initial_shear_modulus_pa() * 2.0 * a * b * RELAXATION_SHEAR_STRAIN;
@@ -121,7 +117,7 @@ pub fn sample_files() -> Vec<(&'static str, String)> {
             stress_csv(
                 &m,
                 Mode::Uniaxial,
-                &linspace(UNIAXIAL_STRAINS),
+                &grid(UNIAXIAL_STRAINS),
                 STRESS_NOISE_REL,
                 SYNTHETIC_SEED,
                 "uniaxial tension",
@@ -143,7 +139,7 @@ pub fn sample_files() -> Vec<(&'static str, String)> {
             stress_csv(
                 &m,
                 Mode::Planar,
-                &linspace(PLANAR_STRAINS),
+                &grid(PLANAR_STRAINS),
                 STRESS_NOISE_REL,
                 SYNTHETIC_SEED + 2,
                 "planar tension",
@@ -154,7 +150,7 @@ pub fn sample_files() -> Vec<(&'static str, String)> {
             stress_csv(
                 &m,
                 Mode::Equibiaxial,
-                &linspace(EQUIBIAXIAL_STRAINS),
+                &grid(EQUIBIAXIAL_STRAINS),
                 STRESS_NOISE_REL,
                 SYNTHETIC_SEED + 3,
                 "equibiaxial tension",

@@ -20,42 +20,15 @@ use super::builder::Nsga2Builder;
 use super::error::Nsga2Error;
 use super::nsga2::Nsga2;
 use super::spring_design::{BASE_STIFFNESS_N_PER_MM, SpringDesign};
-use crate::scenario::{Scenario, ScenarioError};
+use crate::scenario::{InputError, Scenario, ScenarioError, load_ron, parse_ron};
 
 /// Errors reading a study file.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum StudyError {
-    /// The file could not be read.
-    #[error("{file}: cannot read: {message}")]
-    Read {
-        /// File path.
-        file: String,
-        /// The operating system's reason.
-        message: String,
-    },
-    /// RON syntax error, unknown field or wrong type.
-    #[error("{file}:{line}:{column}: {message}")]
-    Syntax {
-        /// File path.
-        file: String,
-        /// 1-based line.
-        line: usize,
-        /// 1-based column.
-        column: usize,
-        /// The parser's message.
-        message: String,
-    },
-    /// A `--set` assignment on the study that does not apply.
-    #[error("{file}: --set {assignment}: {message}")]
-    Override {
-        /// File path.
-        file: String,
-        /// The assignment as given.
-        assignment: String,
-        /// What is wrong.
-        message: String,
-    },
+    /// The study file could not be read or parsed, or a `--set` on it does not apply.
+    #[error(transparent)]
+    Input(#[from] InputError),
     /// The referenced scenario is wrong.
     #[error(transparent)]
     Scenario(#[from] ScenarioError),
@@ -162,12 +135,7 @@ pub struct LoadedStudy {
 impl Study {
     /// Parse RON text; `origin` names the text in errors.
     pub fn from_ron_str(text: &str, origin: &str) -> Result<Self, StudyError> {
-        crate::scenario::parse_ron::<Study>(text).map_err(|e| StudyError::Syntax {
-            file: origin.to_string(),
-            line: e.line,
-            column: e.column,
-            message: e.message,
-        })
+        Ok(parse_ron(text, origin)?)
     }
 
     /// Read a study file, load its scenario with `overrides` (`--set`, applied to the
@@ -184,14 +152,7 @@ impl Study {
         scenario_overrides: &[String],
     ) -> Result<LoadedStudy, StudyError> {
         let file = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| StudyError::Read {
-            file: file.clone(),
-            message: e.to_string(),
-        })?;
-        let mut study = Self::from_ron_str(&text, &file)?;
-        for o in study_overrides {
-            study = study.overridden(o, &file)?;
-        }
+        let study: Study = load_ron(path, study_overrides, "nsga2.population_size=40")?;
         let base = study.design.base_stiffness_n_per_mm;
         if !(base.is_finite() && base > 0.0) {
             return Err(StudyError::Invalid {
@@ -243,41 +204,5 @@ impl Study {
             problem,
             solver,
         })
-    }
-}
-
-impl Study {
-    /// This study with one `PATH=VALUE` assignment applied (value as JSON: a number,
-    /// boolean, list, or a bare word for an enum variant).
-    fn overridden(&self, assignment: &str, file: &str) -> Result<Study, StudyError> {
-        let bad = |message: String| StudyError::Override {
-            file: file.to_string(),
-            assignment: assignment.to_string(),
-            message,
-        };
-        let (path, raw) = assignment
-            .split_once('=')
-            .ok_or_else(|| bad("expected PATH=VALUE, e.g. nsga2.population_size=40".into()))?;
-        let value: serde_json::Value = serde_json::from_str(raw.trim())
-            .unwrap_or_else(|_| serde_json::Value::String(raw.trim().to_string()));
-        let mut tree = serde_json::to_value(self).expect("a study always serialises");
-        let mut node = &mut tree;
-        for part in path.trim().split('.') {
-            let serde_json::Value::Object(map) = node else {
-                return Err(bad(format!("`{part}`: this value has no fields")));
-            };
-            if !map.contains_key(part) {
-                let mut keys: Vec<&String> = map.keys().collect();
-                keys.sort();
-                let keys: Vec<&str> = keys.iter().map(|k| k.as_str()).collect();
-                return Err(bad(format!(
-                    "no field `{part}`; fields here: {}",
-                    keys.join(", ")
-                )));
-            }
-            node = map.get_mut(part).expect("checked");
-        }
-        *node = value;
-        serde_json::from_value(tree).map_err(|e| bad(e.to_string()))
     }
 }

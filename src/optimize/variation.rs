@@ -36,6 +36,8 @@
 use rand::RngExt;
 use rand_chacha::ChaCha8Rng;
 
+use crate::numeric::standard_normal;
+
 /// Target success rate of the adaptive step (Rechenberg's 1/5 rule).
 pub const TARGET_SUCCESS_RATE: f64 = 0.2;
 /// Factor by which the adaptive step grows or shrinks per generation.
@@ -182,13 +184,6 @@ pub fn adapt_step(step: f64, success_rate: f64) -> f64 {
         step / STEP_FACTOR
     };
     next.clamp(MIN_STEP, MAX_STEP)
-}
-
-/// One standard normal deviate (Box–Muller; two uniform draws).
-fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
-    let u1: f64 = 1.0 - rng.random::<f64>();
-    let u2: f64 = rng.random();
-    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
 }
 
 #[cfg(test)]

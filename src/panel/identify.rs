@@ -274,7 +274,7 @@ pub fn identify(
                         span_m,
                         mean_tension,
                         r.particle_mass_kg,
-                        super::rig::GRAVITY_M_S2,
+                        crate::constants::GRAVITY_M_S2,
                         cfg.omega_rad_s,
                     )
                 }),

@@ -36,9 +36,6 @@ use crate::dem::{
 use crate::scenario::{IdentifyConfig, PanelChainConfig};
 use crate::trace::Trace;
 
-/// Standard gravity, m/s² (along −y).
-pub const GRAVITY_M_S2: f64 = 9.81;
-
 /// Channels of the rig's trace.
 pub const CHANNELS: [(&str, &str); 6] = [
     ("x_m", "m"),
@@ -108,7 +105,7 @@ impl IdentificationRig {
         let mut ip = particle_integration_parameters(cfg.dt_s, min_r, DEFAULT_MAX_SPEED_M_S);
         ip.num_solver_iterations = cfg.solver_iterations as usize;
         let mut world = PhysicsWorld {
-            gravity: Vector::new(0.0, -GRAVITY_M_S2, 0.0),
+            gravity: Vector::new(0.0, -crate::constants::GRAVITY_M_S2, 0.0),
             integration_parameters: ip,
             ..Default::default()
         };

@@ -1,9 +1,11 @@
-//! Errors of reading, overriding and validating a scenario.
+//! Errors of reading, overriding and validating a scenario, and of reading any RON
+//! input file.
 
-/// What went wrong with a scenario; every variant names the file.
+/// What can go wrong with any RON input file (a scenario, a study) before its values
+/// are checked: reading, parsing, and `--set` overrides. Every variant names the file.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
-pub enum ScenarioError {
+pub enum InputError {
     /// The file could not be read.
     #[error("{file}: cannot read: {message}")]
     Read {
@@ -46,6 +48,15 @@ pub enum ScenarioError {
         /// What is wrong.
         message: String,
     },
+}
+
+/// What went wrong with a scenario; every variant names the file.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ScenarioError {
+    /// The file could not be read or parsed, or a `--set` override does not apply.
+    #[error(transparent)]
+    Input(#[from] InputError),
     /// A value that is physically impossible or unusable.
     #[error("{file}: {field} = {value}: {reason}")]
     Invalid {

@@ -18,7 +18,7 @@ mod ron_text;
 mod solver;
 mod testbed;
 
-pub use error::ScenarioError;
+pub use error::{InputError, ScenarioError};
 pub use machine::{
     Exciter, FractionalMethod, Frame, Friction, Machine, Panel, ShearSprings, Support, Viscous,
     X0Policy,
@@ -30,7 +30,8 @@ pub use particles::{
     PAPER_FRICTION_PARTICLE_PARTICLE, PAPER_PANEL_SPAN_M, PAPER_PANEL_WIDTH_M,
     PAPER_PARTICLE_COUNT, PAPER_RADII_M, PairwiseMode, ParticlesConfig, SizeClass, SpawnRegion,
 };
-pub use ron_text::{RonSyntax, parse_ron};
+pub use overrides::overridden;
+pub use ron_text::{load_ron, parse_ron, read_ron};
 pub use solver::{AmplitudeConvention, Analysis, Solver};
 pub use testbed::{DEFAULT_STEPS_PER_PERIOD, TestbedConfig};
 
@@ -98,12 +99,7 @@ impl Default for Scenario {
 impl Scenario {
     /// Parse RON text; `origin` names the text in errors (a file path or `<string>`).
     pub fn from_ron_str(text: &str, origin: &str) -> Result<Self, ScenarioError> {
-        parse_ron::<Scenario>(text).map_err(|e| ScenarioError::Syntax {
-            file: origin.to_string(),
-            line: e.line,
-            column: e.column,
-            message: e.message,
-        })
+        Ok(parse_ron(text, origin)?)
     }
 
     /// Read, parse and validate a scenario file.
@@ -113,11 +109,7 @@ impl Scenario {
 
     /// Read and parse a scenario file, apply `PATH=VALUE` overrides, then validate.
     pub fn load_with(path: &Path, overrides: &[String]) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|e| ScenarioError::Read {
-            file: path.display().to_string(),
-            message: e.to_string(),
-        })?;
-        let mut s = Self::from_ron_str(&text, &path.display().to_string())?;
+        let mut s: Scenario = read_ron(path)?;
         s.source = Some(path.to_path_buf());
         s.apply_overrides(overrides)?;
         s.validate()?;
@@ -141,16 +133,8 @@ impl Scenario {
         }
         let source = self.source.clone();
         let origin = self.origin();
-        let mut tree = serde_json::to_value(&*self).expect("a scenario always serialises");
-        for o in overrides {
-            overrides::apply(&mut tree, o, &origin)?;
-        }
-        let mut s: Scenario =
-            serde_json::from_value(tree).map_err(|e| ScenarioError::Override {
-                file: origin.clone(),
-                assignment: overrides.join(" "),
-                message: e.to_string(),
-            })?;
+        let example = "machine.floating_frame.mass_kg=1505.35";
+        let mut s = overridden(&*self, overrides, &origin, example)?;
         s.source = source;
         *self = s;
         Ok(())

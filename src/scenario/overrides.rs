@@ -1,20 +1,53 @@
-//! `--set PATH=VALUE` on the serialised scenario tree.
+//! `--set PATH=VALUE` on the serialised tree of any input file (scenario, study).
 //!
-//! The scenario is serialised to a JSON tree, the path is walked by field name, the
+//! The value is serialised to a JSON tree, each path is walked by field name, the
 //! value replaced, and the tree deserialised again, so types and unknown fields are
 //! checked by the same serde code that reads RON files.
 
+use serde::Serialize;
+use serde::de::DeserializeOwned;
 use serde_json::Value;
 
-use super::ScenarioError;
+use super::InputError;
+
+/// `value` with every `PATH=VALUE` assignment of `overrides` applied, in order; paths
+/// are the RON field names (`machine.floating_frame.mass_kg=1505.35`), values numbers,
+/// booleans, lists (`[1, 2, 3]`), `None` or names (enum variants such as
+/// `PeakToPeak`). `origin` names the file in errors, `example` is a valid assignment
+/// shown when one is not of the form `PATH=VALUE`.
+pub fn overridden<T: Serialize + DeserializeOwned>(
+    value: &T,
+    overrides: &[String],
+    origin: &str,
+    example: &str,
+) -> Result<T, InputError> {
+    let mut tree = serde_json::to_value(value).map_err(|e| InputError::Override {
+        file: origin.into(),
+        assignment: overrides.join(" "),
+        message: e.to_string(),
+    })?;
+    for o in overrides {
+        apply(&mut tree, o, origin, example)?;
+    }
+    serde_json::from_value(tree).map_err(|e| InputError::Override {
+        file: origin.into(),
+        assignment: overrides.join(" "),
+        message: e.to_string(),
+    })
+}
 
 /// Apply one `PATH=VALUE` assignment to `tree`.
-pub(super) fn apply(tree: &mut Value, assignment: &str, origin: &str) -> Result<(), ScenarioError> {
+fn apply(
+    tree: &mut Value,
+    assignment: &str,
+    origin: &str,
+    example: &str,
+) -> Result<(), InputError> {
     let Some((path, raw)) = assignment.split_once('=') else {
-        return Err(ScenarioError::Override {
+        return Err(InputError::Override {
             file: origin.into(),
             assignment: assignment.into(),
-            message: "expected PATH=VALUE, e.g. machine.floating_frame.mass_kg=1505.35".into(),
+            message: format!("expected PATH=VALUE, e.g. {example}"),
         });
     };
     let path = path.trim();
@@ -60,8 +93,8 @@ pub(super) fn apply(tree: &mut Value, assignment: &str, origin: &str) -> Result<
     Ok(())
 }
 
-fn unknown(origin: &str, path: &str, part: &str, hint: &str) -> ScenarioError {
-    ScenarioError::UnknownPath {
+fn unknown(origin: &str, path: &str, part: &str, hint: &str) -> InputError {
+    InputError::UnknownPath {
         file: origin.into(),
         path: path.into(),
         missing: part.into(),

@@ -58,4 +58,4 @@ pub use crate::scenario::{DEFAULT_STEPS_PER_PERIOD, TestbedConfig};
 pub use bench::bench_figures;
 pub use error::TestbedError;
 pub use systems::StepSet;
-pub use world::{GRAVITY_M_S2, Testbed, TestbedRun, simulate, steps_for};
+pub use world::{Testbed, TestbedRun, simulate, steps_for};

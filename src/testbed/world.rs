@@ -18,9 +18,6 @@ use crate::scenario::Scenario;
 use crate::spring::ShearSpring;
 use crate::trace::Trace;
 
-/// Standard gravity, m/s², along −y (normal to the deck). With `x_only` the y
-/// translation is locked and gravity does no work on the x dynamics.
-pub const GRAVITY_M_S2: f64 = 9.81;
 /// Gap between the ground slab's top and the main frame's bottom in the scene, m.
 const GROUND_GAP_M: f64 = 0.4;
 /// Most trace samples reserved up front (longer runs grow the trace as they go).
@@ -111,7 +108,9 @@ impl Testbed {
             ..Default::default()
         };
         let pw = PhysicsWorld {
-            gravity: Vector::new(0.0, -GRAVITY_M_S2, 0.0),
+            // Normal to the deck: with `x_only` the y translation is locked and gravity
+            // does no work on the x dynamics.
+            gravity: Vector::new(0.0, -crate::constants::GRAVITY_M_S2, 0.0),
             integration_parameters,
             ..Default::default()
         };

@@ -10,9 +10,9 @@
 
 use crate::common;
 
+use flipflow::constants::GRAVITY_M_S2;
 use flipflow::dem::{
-    GRAVITY_M_S2, MaterialTable, MaterialTag, PairwiseMaterials, PairwiseMode, ParticlesConfig,
-    particle_body,
+    MaterialTable, MaterialTag, PairwiseMaterials, PairwiseMode, ParticlesConfig, particle_body,
 };
 use rapier3d_f64::prelude::{ColliderBuilder, LockedAxes, PhysicsWorld, RigidBodyBuilder, Vector};
 

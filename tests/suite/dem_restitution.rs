@@ -10,7 +10,8 @@
 
 use crate::common;
 
-use flipflow::dem::{GRAVITY_M_S2, MaterialTag, ParticlesConfig, particle_body};
+use flipflow::constants::GRAVITY_M_S2;
+use flipflow::dem::{MaterialTag, ParticlesConfig, particle_body};
 use rapier3d_f64::prelude::{ColliderBuilder, RigidBodyBuilder, Vector};
 
 const RADIUS_M: f64 = 7.5e-3;

@@ -8,9 +8,9 @@
 //! The full run is `flipflow identify worlds/panel_identify.ron --particles
 //! 0,100,400,600,800` (docs/panel.md).
 
+use flipflow::constants::GRAVITY_M_S2;
 use flipflow::dem::{PAPER_FRICTION_PARTICLE_PANEL, ParticlesConfig};
 use flipflow::panel::estimate::axial_inertia_split_n_per_m;
-use flipflow::panel::rig::GRAVITY_M_S2;
 use flipflow::panel::{EndForce, IdentifyConfig, PanelChainConfig, identify};
 
 #[test]

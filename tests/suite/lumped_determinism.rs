@@ -3,7 +3,8 @@
 
 use flipflow::engine::RunOptions;
 use flipflow::lumped::simulate;
-use flipflow::lumped::sweep::{linspace, sweep};
+use flipflow::lumped::sweep::sweep;
+use flipflow::numeric::linspace;
 use flipflow::scenario::Scenario;
 
 #[test]

@@ -9,7 +9,7 @@ use flipflow::optimize::dynamic_stiffness::dynamic_stiffness_curve;
 use flipflow::optimize::spring_design::SpringDesign;
 use flipflow::optimize::study::{Study, StudyError};
 use flipflow::optimize::{Nsga2Error, Problem};
-use flipflow::scenario::{Scenario, X0Policy};
+use flipflow::scenario::{InputError, Scenario, X0Policy};
 use flipflow::spring::polynomial;
 
 fn temp_study(name: &str, text: &str) -> PathBuf {
@@ -64,7 +64,7 @@ fn set_override_round_trips_exactly() {
 fn bad_study_files_name_the_place() {
     let path = temp_study("typo.ron", "(scenario: \"baseline.ron\",\n  desing: ())");
     match Study::load(&path, &[]) {
-        Err(StudyError::Syntax { line, .. }) => assert_eq!(line, 2),
+        Err(StudyError::Input(InputError::Syntax { line, .. })) => assert_eq!(line, 2),
         other => panic!("expected Syntax, got {other:?}"),
     }
     let path = temp_study(
@@ -94,7 +94,7 @@ fn bad_study_files_name_the_place() {
     let path = temp_study("ok.ron", r#"(scenario: "baseline.ron")"#);
     assert!(matches!(
         Study::load_with(&path, &["nsga2.populaton_size=3".into()], &[]),
-        Err(StudyError::Override { .. })
+        Err(StudyError::Input(InputError::UnknownPath { .. }))
     ));
     let loaded = Study::load_with(&path, &["nsga2.population_size=12".into()], &[]).unwrap();
     assert_eq!(loaded.solver.settings().population(), 12);

@@ -2,8 +2,9 @@
 //! of the panel, and of the `dem` particles resting on it, within 1 %: the end walls
 //! and baffles are on their own body, so they do not load the clamps.
 
+use flipflow::constants::GRAVITY_M_S2;
 use flipflow::dem::ParticlesConfig;
-use flipflow::panel::{IdentificationRig, IdentifyConfig, PanelChainConfig, rig::GRAVITY_M_S2};
+use flipflow::panel::{IdentificationRig, IdentifyConfig, PanelChainConfig};
 
 #[test]
 fn clamp_reactions_balance_the_bare_panel_weight() {
