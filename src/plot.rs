@@ -5,7 +5,19 @@
 //! [`save_png_grid`] (several panels in one image). Text uses the DejaVu Sans font
 //! shipped in `assets/fonts/`, so no system font lookup is needed. Files are written
 //! atomically (see [`crate::output`]).
+//!
+//! Cost: a trace of 10⁵ samples is far more points than a chart has pixels. A line
+//! whose x only grows (a time history) is drawn through the first, lowest, highest and
+//! last point of each pixel column ([`column_envelope`], the M4 reduction of Jugel et
+//! al.: the same pixels as the full line); any other line through the points that move
+//! at least [`MIN_SEGMENT_PX`] from the last one drawn ([`thin_to_pixels`]). The image
+//! is encoded with the `png` crate's fast compression.
+//!
+//! ## References
+//! - Jugel, U., Jerzak, Z., Hackenbroich, G., Markl, V., M4: a visualization-oriented
+//!   time series data aggregation, Proc. VLDB Endowment 7 (2014) 797.
 
+use std::io::Write;
 use std::path::Path;
 use std::sync::Once;
 
@@ -161,6 +173,8 @@ where
         .light_line_style(RGBColor(235, 235, 235))
         .draw()
         .map_err(|e| e.to_string())?;
+    let (w_px, h_px) = ctx.plotting_area().dim_in_pixel();
+    let px_per_unit = (w_px as f64 / (x1 - x0), h_px as f64 / (y1 - y0));
     let mut any_label = false;
     for (i, s) in chart.series.iter().enumerate() {
         let color = PALETTE[i % PALETTE.len()];
@@ -170,6 +184,13 @@ where
             .copied()
             .filter(|(x, y)| x.is_finite() && y.is_finite())
             .collect();
+        let pts = match s.kind {
+            SeriesKind::Line if pts.windows(2).all(|w| w[0].0 <= w[1].0) => {
+                column_envelope(&pts, x0, px_per_unit.0)
+            }
+            SeriesKind::Line => thin_to_pixels(&pts, px_per_unit),
+            SeriesKind::Points => pts,
+        };
         let anno = match s.kind {
             SeriesKind::Line => ctx
                 .draw_series(LineSeries::new(pts, color.stroke_width(2)))
@@ -197,6 +218,69 @@ where
     Ok(())
 }
 
+/// Smallest move, in pixels along x or y, from one drawn point of a line to the next.
+pub const MIN_SEGMENT_PX: f64 = 0.5;
+
+/// The points of a line that are drawn at `px_per_unit` = (pixels per x unit, pixels
+/// per y unit): the first, every point at least [`MIN_SEGMENT_PX`] from the last kept
+/// one in x or y, and the last. Extremes of an oscillation survive (they move the pen).
+pub fn thin_to_pixels(points: &[(f64, f64)], px_per_unit: (f64, f64)) -> Vec<(f64, f64)> {
+    let (sx, sy) = (px_per_unit.0.abs(), px_per_unit.1.abs());
+    let mut out: Vec<(f64, f64)> = Vec::with_capacity(points.len().min(1 << 16));
+    for &p in points {
+        match out.last() {
+            Some(&(x, y))
+                if ((p.0 - x) * sx).abs() < MIN_SEGMENT_PX
+                    && ((p.1 - y) * sy).abs() < MIN_SEGMENT_PX => {}
+            _ => out.push(p),
+        }
+    }
+    if let (Some(&last), Some(&kept)) = (points.last(), out.last())
+        && last != kept
+    {
+        out.push(last);
+    }
+    out
+}
+
+/// The points of a line with non-decreasing x that are drawn at `px_per_unit_x`
+/// pixels per x unit, from `x0` at the left edge: per pixel column the first, the
+/// lowest, the highest and the last point, in their original order (M4). The lines
+/// between them cover the same pixels as the full line.
+pub fn column_envelope(points: &[(f64, f64)], x0: f64, px_per_unit_x: f64) -> Vec<(f64, f64)> {
+    let mut out = Vec::new();
+    let column = |p: &(f64, f64)| ((p.0 - x0) * px_per_unit_x).floor();
+    let mut start = 0;
+    while start < points.len() {
+        let c = column(&points[start]);
+        let mut end = start + 1;
+        while end < points.len() && column(&points[end]) == c {
+            end += 1;
+        }
+        let bucket = &points[start..end];
+        let (mut lo, mut hi) = (0, 0);
+        for (i, p) in bucket.iter().enumerate() {
+            if p.1 < bucket[lo].1 {
+                lo = i;
+            }
+            if p.1 > bucket[hi].1 {
+                hi = i;
+            }
+        }
+        let mut keep = [0, lo, hi, bucket.len() - 1];
+        keep.sort_unstable();
+        let mut last = usize::MAX;
+        for k in keep {
+            if k != last {
+                out.push(bucket[k]);
+                last = k;
+            }
+        }
+        start = end;
+    }
+    out
+}
+
 /// Draw one chart to a PNG of `size` pixels.
 pub fn save_png(chart: &Chart, path: &Path, size: (u32, u32)) -> Result<(), PlotError> {
     save_png_grid(std::slice::from_ref(chart), 1, path, size)
@@ -213,8 +297,9 @@ pub fn save_png_grid(
     let cols = cols.max(1);
     let rows = charts.len().div_ceil(cols).max(1);
     let size = (panel.0 * cols as u32, panel.1 * rows as u32);
-    crate::output::with_temp_path(path, |tmp| -> Result<(), PlotError> {
-        let root = BitMapBackend::new(tmp, size).into_drawing_area();
+    let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
         root.fill(&WHITE)
             .map_err(|e| PlotError::Draw(e.to_string()))?;
         let areas = root.split_evenly((rows, cols));
@@ -222,6 +307,97 @@ pub fn save_png_grid(
             draw(area, chart).map_err(PlotError::Draw)?;
         }
         root.present().map_err(|e| PlotError::Draw(e.to_string()))?;
-        Ok(())
-    })
+    }
+    let mut file = crate::output::AtomicFile::create(path)?;
+    encode_png(&rgb, size, &mut file)?;
+    file.flush()?;
+    Ok(file.commit()?)
+}
+
+/// Encode an RGB8 image of `size` as PNG (fast deflate, `Sub` filter: one pass).
+fn encode_png(rgb: &[u8], size: (u32, u32), out: impl Write) -> Result<(), PlotError> {
+    let draw = |e: png::EncodingError| PlotError::Draw(format!("PNG encoding: {e}"));
+    let mut enc = png::Encoder::new(out, size.0, size.1);
+    enc.set_color(png::ColorType::Rgb);
+    enc.set_depth(png::BitDepth::Eight);
+    enc.set_compression(png::Compression::Fast);
+    enc.set_filter(png::FilterType::Sub);
+    let mut w = enc.write_header().map_err(draw)?;
+    w.write_image_data(rgb).map_err(draw)?;
+    w.finish().map_err(draw)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn thinning_keeps_the_ends_and_every_visible_move() {
+        // A 1000-sample sine over 100 px wide, 40 px tall: the kept points leave no gap
+        // wider than half a pixel in x and follow the curve within half a pixel in y.
+        let pts: Vec<(f64, f64)> = (0..1000)
+            .map(|i| {
+                let t = i as f64 / 999.0;
+                (t, (20.0 * t).sin())
+            })
+            .collect();
+        let scale = (100.0, 20.0);
+        let kept = thin_to_pixels(&pts, scale);
+        assert!(kept.len() < pts.len() / 2, "{} kept", kept.len());
+        assert_eq!((kept[0], *kept.last().unwrap()), (pts[0], pts[999]));
+        for p in &pts {
+            // The nearest kept point is within half a pixel in both directions.
+            let near = kept.iter().any(|k| {
+                ((p.0 - k.0) * scale.0).abs() <= MIN_SEGMENT_PX
+                    && ((p.1 - k.1) * scale.1).abs() <= MIN_SEGMENT_PX
+            });
+            assert!(near, "{p:?} lost");
+        }
+        // The extremes survive.
+        let max = kept.iter().map(|k| k.1).fold(f64::MIN, f64::max);
+        assert!(max > 1.0 - 0.5 / scale.1, "max {max}");
+    }
+
+    #[test]
+    fn column_envelope_keeps_each_columns_extremes_and_ends_in_order() {
+        // 8 samples per column of a zig-zag: each column keeps its first, min, max, last.
+        let pts: Vec<(f64, f64)> = (0..80)
+            .map(|i| {
+                (
+                    i as f64 / 8.0,
+                    if i % 2 == 0 { i as f64 } else { -(i as f64) },
+                )
+            })
+            .collect();
+        let kept = column_envelope(&pts, 0.0, 1.0);
+        assert!(kept.len() <= 4 * 10, "{}", kept.len());
+        assert!(kept.windows(2).all(|w| w[0].0 <= w[1].0), "order kept");
+        for c in 0..10 {
+            let col: Vec<&(f64, f64)> = pts.iter().filter(|p| p.0.floor() as i32 == c).collect();
+            let got: Vec<&(f64, f64)> = kept.iter().filter(|p| p.0.floor() as i32 == c).collect();
+            let min = col.iter().map(|p| p.1).fold(f64::MAX, f64::min);
+            let max = col.iter().map(|p| p.1).fold(f64::MIN, f64::max);
+            assert_eq!(got.first(), col.first(), "column {c}");
+            assert_eq!(got.last(), col.last(), "column {c}");
+            assert!(got.iter().any(|p| p.1 == min) && got.iter().any(|p| p.1 == max));
+        }
+        assert!(column_envelope(&[], 0.0, 1.0).is_empty());
+    }
+
+    #[test]
+    fn a_chart_is_a_decodable_png_of_its_size() {
+        let dir = std::env::temp_dir().join(format!("flipflow-plot-{}", std::process::id()));
+        let path = dir.join("chart.png");
+        let line: Vec<(f64, f64)> = (0..5000)
+            .map(|i| (i as f64, (i as f64 * 0.01).sin()))
+            .collect();
+        let chart = Chart::new("t", "x", "y").with(Series::line("sin", line));
+        save_png(&chart, &path, (320, 200)).unwrap();
+        let decoder = png::Decoder::new(std::fs::File::open(&path).unwrap());
+        let reader = decoder.read_info().unwrap();
+        let info = reader.info();
+        assert_eq!((info.width, info.height), (320, 200));
+        assert!(!crate::output::temp_path_for(&path).exists());
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }

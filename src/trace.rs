@@ -4,10 +4,9 @@
 //! Analysis code (`analysis`), recorders (`record`) and plots take a `Trace`, so they do
 //! not care which engine produced it.
 
-use std::io::Write;
 use std::path::Path;
 
-use crate::output::AtomicFile;
+use crate::output::{commit_csv, csv_writer};
 
 /// One named channel of a [`Trace`].
 #[derive(Debug, Clone, PartialEq)]
@@ -100,24 +99,141 @@ impl Trace {
         }
     }
 
-    /// Write the trace as CSV (`time_s,<name>_…` header), atomically.
+    /// Write the trace as CSV, atomically: a `time_s,<channel names>` header, then one
+    /// row per sample with every float in its shortest round-trip form (see
+    /// [`crate::output`]), so [`Trace::read_csv`] gives back the same bits.
     pub fn write_csv(&self, path: &Path) -> std::io::Result<()> {
-        let mut f = AtomicFile::create(path)?;
-        {
-            let w = f.writer();
-            write!(w, "time_s")?;
-            for c in &self.channels {
-                write!(w, ",{}", c.name)?;
+        let mut w = csv_writer(path)?;
+        w.write_record(
+            std::iter::once("time_s").chain(self.channels.iter().map(|c| c.name.as_str())),
+        )?;
+        let mut row = vec![0.0; self.channels.len() + 1];
+        for (i, &t) in self.time_s.iter().enumerate() {
+            row[0] = t;
+            for (r, c) in row[1..].iter_mut().zip(&self.channels) {
+                *r = c.values[i];
             }
-            writeln!(w)?;
-            for i in 0..self.len() {
-                write!(w, "{:.9e}", self.time_s[i])?;
-                for c in &self.channels {
-                    write!(w, ",{:.9e}", c.values[i])?;
-                }
-                writeln!(w)?;
+            w.serialize(row.as_slice())?;
+        }
+        commit_csv(w)
+    }
+
+    /// Read a CSV written by [`Trace::write_csv`]. The file holds no units (the channel
+    /// names carry them, `x1_m`): the channels' units are empty.
+    pub fn read_csv(path: &Path) -> Result<Trace, TraceCsvError> {
+        let file = path.display().to_string();
+        let mut r = csv::Reader::from_path(path).map_err(|e| TraceCsvError {
+            file: file.clone(),
+            line: 1,
+            message: e.to_string(),
+        })?;
+        let header = r.headers().map_err(|e| TraceCsvError {
+            file: file.clone(),
+            line: 1,
+            message: e.to_string(),
+        })?;
+        if header.get(0) != Some("time_s") {
+            return Err(TraceCsvError {
+                file,
+                line: 1,
+                message: "the first column must be `time_s` (a file written by flipflow)".into(),
+            });
+        }
+        let names: Vec<(String, String)> = header
+            .iter()
+            .skip(1)
+            .map(|n| (n.to_string(), String::new()))
+            .collect();
+        let pairs: Vec<(&str, &str)> = names
+            .iter()
+            .map(|(n, u)| (n.as_str(), u.as_str()))
+            .collect();
+        let mut trace = Trace::new(&pairs);
+        for (k, row) in r.deserialize::<Vec<f64>>().enumerate() {
+            let line = k + 2;
+            let row = row.map_err(|e| TraceCsvError {
+                file: file.clone(),
+                line,
+                message: e.to_string(),
+            })?;
+            if row.len() != names.len() + 1 {
+                return Err(TraceCsvError {
+                    file,
+                    line,
+                    message: format!("{} values, the header has {}", row.len(), names.len() + 1),
+                });
+            }
+            trace.push(row[0], &row[1..]);
+        }
+        Ok(trace)
+    }
+}
+
+/// A trace CSV that cannot be read, with the file and line.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}:{line}: {message}")]
+pub struct TraceCsvError {
+    /// File path.
+    pub file: String,
+    /// 1-based line.
+    pub line: usize,
+    /// What is wrong.
+    pub message: String,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{RngExt, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    #[test]
+    fn a_trace_written_and_read_back_is_bit_equal() {
+        let mut trace = Trace::new(&[("x1_m", "m"), ("force_n", "N")]);
+        let awkward = [
+            0.1 + 0.2,
+            -0.0,
+            f64::MIN_POSITIVE,
+            f64::from_bits(1), // the smallest subnormal
+            f64::MAX,
+            -1.753_120_9e-4,
+            1e300,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for (i, &v) in awkward.iter().enumerate() {
+            trace.push(i as f64 * 1.753_120_9e-4, &[v, -v]);
+        }
+        // And arbitrary bit patterns (NaN payloads excepted: NaN is written as `NaN`).
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        while trace.len() < 2000 {
+            let (a, b) = (f64::from_bits(rng.random()), f64::from_bits(rng.random()));
+            if !a.is_nan() && !b.is_nan() {
+                trace.push(trace.len() as f64, &[a, b]);
             }
         }
-        f.commit()
+        let path = std::env::temp_dir()
+            .join(format!("flipflow-trace-{}", std::process::id()))
+            .join("trace.csv");
+        trace.write_csv(&path).unwrap();
+        let back = Trace::read_csv(&path).unwrap();
+        let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&back.time_s), bits(&trace.time_s));
+        for (a, b) in back.channels.iter().zip(&trace.channels) {
+            assert_eq!(a.name, b.name);
+            assert_eq!(bits(&a.values), bits(&b.values), "{}", a.name);
+        }
+        let _ = std::fs::remove_file(&path);
+    }
+
+    #[test]
+    fn a_bad_trace_csv_names_the_line() {
+        let path = std::env::temp_dir()
+            .join(format!("flipflow-trace-{}", std::process::id()))
+            .join("bad.csv");
+        crate::output::write_atomic(&path, b"time_s,x_m\n0,1\n0.1,oops\n").unwrap();
+        let e = Trace::read_csv(&path).unwrap_err();
+        assert_eq!(e.line, 3, "{e}");
+        assert!(e.to_string().contains("bad.csv:3"), "{e}");
     }
 }

@@ -217,53 +217,70 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// One row of `identify.csv` (the chosen force's figures first, then both forces').
+#[derive(serde::Serialize)]
+struct IdentifyCsvRow {
+    particles: usize,
+    particle_mass_kg: f64,
+    force: &'static str,
+    stiffness_n_per_m: f64,
+    loss_factor: f64,
+    loss_angle_deg: f64,
+    fitted_stiffness_n_per_m: f64,
+    fitted_loss_factor: f64,
+    connected_mass_kg: f64,
+    damping_n_s_per_m: f64,
+    loop_damping_n_s_per_m: f64,
+    transfer_stiffness_n_per_m: f64,
+    transfer_loss_factor: f64,
+    transfer_loss_angle_deg: f64,
+    driving_point_stiffness_n_per_m: f64,
+    driving_point_loss_factor: f64,
+    driving_point_loss_angle_deg: f64,
+    estimated_stiffness_n_per_m: Option<f64>,
+    wall_s: f64,
+    particles_lost: usize,
+    particles_below_panel: usize,
+    replicates: usize,
+    stiffness_std_n_per_m: f64,
+    loss_angle_std_deg: f64,
+}
+
 fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<Vec<String>> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let mut files = Vec::new();
-    let mut csv = String::from(
-        "particles,particle_mass_kg,force,stiffness_n_per_m,loss_factor,loss_angle_deg,\
-         fitted_stiffness_n_per_m,fitted_loss_factor,connected_mass_kg,damping_n_s_per_m,\
-         loop_damping_n_s_per_m,transfer_stiffness_n_per_m,transfer_loss_factor,\
-         transfer_loss_angle_deg,driving_point_stiffness_n_per_m,driving_point_loss_factor,\
-         driving_point_loss_angle_deg,estimated_stiffness_n_per_m,wall_s,particles_lost,\
-         particles_below_panel,replicates,stiffness_std_n_per_m,loss_angle_std_deg\n",
-    );
     let force = match id.force {
         EndForce::Transfer => "transfer",
         EndForce::DrivingPoint => "driving_point",
     };
-    for r in &id.rows {
-        csv.push_str(&format!(
-            "{},{},{force},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-            r.particles,
-            r.particle_mass_kg,
-            r.stiffness_n_per_m,
-            r.loss_factor,
-            r.loss_angle_deg,
-            r.fitted_stiffness_n_per_m,
-            r.fitted_loss_factor,
-            r.connected_mass_kg,
-            r.damping_n_s_per_m,
-            r.loop_damping_n_s_per_m,
-            r.transfer.stiffness_n_per_m,
-            r.transfer.loss_factor,
-            r.transfer.loss_angle_deg,
-            r.driving_point.stiffness_n_per_m,
-            r.driving_point.loss_factor,
-            r.driving_point.loss_angle_deg,
-            r.estimated_stiffness_n_per_m
-                .map_or(String::new(), |k| k.to_string()),
-            r.wall_s,
-            r.particles_lost,
-            r.particles_below_panel,
-            r.replicates,
-            r.stiffness_std_n_per_m,
-            r.loss_angle_std_deg
-        ));
-    }
+    let rows = id.rows.iter().map(|r| IdentifyCsvRow {
+        particles: r.particles,
+        particle_mass_kg: r.particle_mass_kg,
+        force,
+        stiffness_n_per_m: r.stiffness_n_per_m,
+        loss_factor: r.loss_factor,
+        loss_angle_deg: r.loss_angle_deg,
+        fitted_stiffness_n_per_m: r.fitted_stiffness_n_per_m,
+        fitted_loss_factor: r.fitted_loss_factor,
+        connected_mass_kg: r.connected_mass_kg,
+        damping_n_s_per_m: r.damping_n_s_per_m,
+        loop_damping_n_s_per_m: r.loop_damping_n_s_per_m,
+        transfer_stiffness_n_per_m: r.transfer.stiffness_n_per_m,
+        transfer_loss_factor: r.transfer.loss_factor,
+        transfer_loss_angle_deg: r.transfer.loss_angle_deg,
+        driving_point_stiffness_n_per_m: r.driving_point.stiffness_n_per_m,
+        driving_point_loss_factor: r.driving_point.loss_factor,
+        driving_point_loss_angle_deg: r.driving_point.loss_angle_deg,
+        estimated_stiffness_n_per_m: r.estimated_stiffness_n_per_m,
+        wall_s: r.wall_s,
+        particles_lost: r.particles_lost,
+        particles_below_panel: r.particles_below_panel,
+        replicates: r.replicates,
+        stiffness_std_n_per_m: r.stiffness_std_n_per_m,
+        loss_angle_std_deg: r.loss_angle_std_deg,
+    });
     let path = dir.join("identify.csv");
-    crate::output::write_atomic(&path, csv.as_bytes())
-        .with_context(|| format!("writing {}", path.display()))?;
+    crate::output::write_csv(&path, rows).with_context(|| format!("writing {}", path.display()))?;
     files.push(path.display().to_string());
     for run in &id.runs {
         let path = dir.join(format!("identify_trace_{}.csv", run.particles));

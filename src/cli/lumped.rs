@@ -1,7 +1,8 @@
 //! `flipflow lumped WORLD`: steady-state amplitudes of the 2-DOF model, the trace as
 //! CSV and MCAP, the time response (Fig. 12) and the x2 phase portrait as PNG.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 use anyhow::Context;
 use clap::Args;
@@ -26,6 +27,10 @@ pub struct LumpedArgs {
     /// Write no files, only print.
     #[arg(long)]
     no_files: bool,
+    /// Also print the wall time of the simulation and of writing the files (the JSON
+    /// summary always has them: `simulation_s`, `outputs_s`).
+    #[arg(long)]
+    timing: bool,
 }
 
 #[derive(serde::Serialize)]
@@ -46,17 +51,25 @@ struct Summary<'a> {
     poincare_points: usize,
     complexity: usize,
     files: Vec<String>,
+    /// Wall time of the simulation (with its steady-state analysis), s.
+    simulation_s: f64,
+    /// Wall time of writing the files, s (0 with `--no-files`).
+    outputs_s: f64,
 }
 
 /// Run the command.
 pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
     let s = args.scenario.load()?;
+    let started = Instant::now();
     let run = lumped::simulate(&s, crate::engine::RunOptions::default())
         .with_context(|| format!("{}: lumped simulation", s.origin()))?;
+    let simulation_s = started.elapsed().as_secs_f64();
+    let started = Instant::now();
     let mut files = Vec::new();
     if !args.no_files {
         files = write_outputs(&s, &run, &out_dir(&args.out, &s))?;
     }
+    let outputs_s = started.elapsed().as_secs_f64();
     let st = &run.steady;
     let summary = Summary {
         scenario: &s.name,
@@ -75,6 +88,8 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
         poincare_points: st.motion.poincare_points,
         complexity: st.motion.complexity,
         files,
+        simulation_s,
+        outputs_s,
     };
     if args.json {
         return print_json(&summary);
@@ -116,65 +131,90 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
     for f in &summary.files {
         println!("wrote {f}");
     }
+    if args.timing {
+        println!(
+            "time: simulation {:.1} ms, outputs {:.1} ms",
+            summary.simulation_s * 1e3,
+            summary.outputs_s * 1e3
+        );
+    }
     Ok(())
 }
 
 /// Trace CSV and MCAP (topic `/trace`, one field per channel), time response and phase
-/// portrait PNGs.
-fn write_outputs(
-    s: &Scenario,
-    run: &LumpedRun,
-    dir: &std::path::Path,
-) -> anyhow::Result<Vec<String>> {
-    let mut files = Vec::new();
+/// portrait PNGs. The four files are independent, so they are written on parallel
+/// threads (each through its own temporary file); the first error is returned.
+fn write_outputs(s: &Scenario, run: &LumpedRun, dir: &Path) -> anyhow::Result<Vec<String>> {
     let csv = dir.join("lumped.csv");
-    run.trace
-        .write_csv(&csv)
-        .with_context(|| format!("writing {}", csv.display()))?;
-    files.push(csv.display().to_string());
     let mcap = dir.join("lumped.mcap");
-    let meta = Metadata::new("lumped", &s.to_ron(), s.seed, s.dt_s());
-    write_trace_mcap(&run.trace, &mcap, &meta)
-        .with_context(|| format!("writing {}", mcap.display()))?;
-    files.push(mcap.display().to_string());
-    let t = &run.trace.time_s;
-    let mm = |name: &str| -> Vec<(f64, f64)> {
-        let c = run.trace.channel(name).expect("channel");
-        t.iter().zip(c).map(|(t, x)| (*t, x * 1e3)).collect()
+    let response = dir.join("time_response.png");
+    let phase = dir.join("phase_x2.png");
+    let write_csv = || {
+        run.trace
+            .write_csv(&csv)
+            .with_context(|| format!("writing {}", csv.display()))
     };
-    let png = dir.join("time_response.png");
-    save_png_grid(
-        &[
-            Chart::new("x1: main frame (Fig. 12a)", "t (s)", "x1 (mm)")
-                .with(Series::line("", mm("x1_m"))),
-            Chart::new(
-                "x2: floating frame relative to main (Fig. 12b)",
-                "t (s)",
-                "x2 (mm)",
-            )
-            .with(Series::line("", mm("x2_m"))),
-        ],
-        1,
-        &png,
-        (1000, 360),
-    )?;
-    files.push(png.display().to_string());
-    let (phase, poincare) = super::common::steady_phase_portrait(run);
-    let png = dir.join("phase_x2.png");
-    save_png(
-        &Chart::new(
-            format!(
-                "x2 phase portrait, steady state ({})",
-                run.steady.motion.class
-            ),
-            "x2 (mm)",
-            "dx2/dt (m/s)",
+    let write_mcap = || {
+        let meta = Metadata::new("lumped", &s.to_ron(), s.seed, s.dt_s());
+        write_trace_mcap(&run.trace, &mcap, &meta)
+            .map(|_| ())
+            .with_context(|| format!("writing {}", mcap.display()))
+    };
+    let write_response = || -> anyhow::Result<()> {
+        let t = &run.trace.time_s;
+        let mm = |name: &str| -> Vec<(f64, f64)> {
+            let c = run.trace.channel(name).expect("channel");
+            t.iter().zip(c).map(|(t, x)| (*t, x * 1e3)).collect()
+        };
+        save_png_grid(
+            &[
+                Chart::new("x1: main frame (Fig. 12a)", "t (s)", "x1 (mm)")
+                    .with(Series::line("", mm("x1_m"))),
+                Chart::new(
+                    "x2: floating frame relative to main (Fig. 12b)",
+                    "t (s)",
+                    "x2 (mm)",
+                )
+                .with(Series::line("", mm("x2_m"))),
+            ],
+            1,
+            &response,
+            (1000, 360),
         )
-        .with(Series::line("trajectory", phase))
-        .with(Series::points("Poincaré section", poincare)),
-        &png,
-        (700, 600),
-    )?;
-    files.push(png.display().to_string());
-    Ok(files)
+        .with_context(|| format!("writing {}", response.display()))
+    };
+    let write_phase = || -> anyhow::Result<()> {
+        let (points, poincare) = super::common::steady_phase_portrait(run);
+        save_png(
+            &Chart::new(
+                format!(
+                    "x2 phase portrait, steady state ({})",
+                    run.steady.motion.class
+                ),
+                "x2 (mm)",
+                "dx2/dt (m/s)",
+            )
+            .with(Series::line("trajectory", points))
+            .with(Series::points("Poincaré section", poincare)),
+            &phase,
+            (700, 600),
+        )
+        .with_context(|| format!("writing {}", phase.display()))
+    };
+    let (a, b, c, d) = std::thread::scope(|scope| {
+        let a = scope.spawn(write_csv);
+        let b = scope.spawn(write_mcap);
+        let c = scope.spawn(write_response);
+        let d = write_phase();
+        let join = |h: std::thread::ScopedJoinHandle<'_, anyhow::Result<()>>| {
+            h.join()
+                .unwrap_or_else(|_| Err(anyhow::anyhow!("an output thread panicked")))
+        };
+        (join(a), join(b), join(c), d)
+    });
+    a.and(b).and(c).and(d)?;
+    Ok([csv, mcap, response, phase]
+        .iter()
+        .map(|p| p.display().to_string())
+        .collect())
 }

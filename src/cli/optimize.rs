@@ -17,7 +17,7 @@ use crate::optimize::spring_design::{
 };
 use crate::optimize::study::{LoadedStudy, Study};
 use crate::optimize::{Nsga2Result, StopReason};
-use crate::output::write_atomic;
+use crate::output::write_csv;
 use crate::plot::{Chart, Series, save_png, save_png_grid};
 
 /// Amplitudes of the dynamic-stiffness curves (Fig. 19), mm.
@@ -254,6 +254,34 @@ fn print_summary(s: &Summary) {
     }
 }
 
+/// One row of `pareto.csv`: a design on the front, with the `--set` that applies it.
+#[derive(serde::Serialize)]
+struct ParetoRow {
+    label: String,
+    a_n_per_mm2: f64,
+    b_n_per_mm3: f64,
+    c_n_per_mm4: f64,
+    gamma_pct: f64,
+    complexity: usize,
+    motion: String,
+    x2_mm: f64,
+    x2_changed_mm: f64,
+    settled: bool,
+    set: String,
+}
+
+/// One row of `population.csv`: an individual of the final population.
+#[derive(serde::Serialize)]
+struct PopulationRow {
+    a_n_per_mm2: f64,
+    b_n_per_mm3: f64,
+    c_n_per_mm4: f64,
+    gamma_pct: f64,
+    complexity: f64,
+    rank: usize,
+    feasible: bool,
+}
+
 fn write_outputs(
     problem: &SpringDesign,
     result: &Nsga2Result,
@@ -263,47 +291,40 @@ fn write_outputs(
 ) -> anyhow::Result<Vec<String>> {
     let mut files = Vec::new();
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
-    let mut csv = String::from(
-        "label,a_n_per_mm2,b_n_per_mm3,c_n_per_mm4,gamma_pct,complexity,motion,x2_mm,x2_changed_mm,settled,set\n",
-    );
-    for (i, p) in points.iter().enumerate() {
+    let pareto = points.iter().enumerate().map(|(i, p)| {
         let e = &p.elastic_poly;
-        csv += &format!(
-            "{},{},{},{},{},{},{},{},{},{},\"--set {}\"\n",
-            point_label(i),
-            e[1],
-            e[2],
-            e[3],
-            p.gamma_pct,
-            p.complexity,
-            p.class,
-            p.nominal.x2.steady_mean * 1e3,
-            p.changed.x2.steady_mean * 1e3,
-            p.nominal.window.settled && p.changed.window.settled,
-            SpringDesign::set_override(e)
-        );
-    }
+        ParetoRow {
+            label: point_label(i),
+            a_n_per_mm2: e[1],
+            b_n_per_mm3: e[2],
+            c_n_per_mm4: e[3],
+            gamma_pct: p.gamma_pct,
+            complexity: p.complexity,
+            motion: p.class.to_string(),
+            x2_mm: p.nominal.x2.steady_mean * 1e3,
+            x2_changed_mm: p.changed.x2.steady_mean * 1e3,
+            settled: p.nominal.window.settled && p.changed.window.settled,
+            set: format!("--set {}", SpringDesign::set_override(e)),
+        }
+    });
     let path = dir.join("pareto.csv");
-    write_atomic(&path, csv.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
+    write_csv(&path, pareto).with_context(|| format!("writing {}", path.display()))?;
     files.push(path.display().to_string());
 
-    let mut pop =
-        String::from("a_n_per_mm2,b_n_per_mm3,c_n_per_mm4,gamma_pct,complexity,rank,feasible\n");
-    for ind in &result.population {
+    let population = result.population.iter().map(|ind| {
         let o = ind.objectives();
-        pop += &format!(
-            "{},{},{},{},{},{},{}\n",
-            ind.x[0],
-            ind.x[1],
-            ind.x[2],
-            o[0],
-            o[1],
-            ind.rank,
-            ind.is_feasible()
-        );
-    }
+        PopulationRow {
+            a_n_per_mm2: ind.x[0],
+            b_n_per_mm3: ind.x[1],
+            c_n_per_mm4: ind.x[2],
+            gamma_pct: o[0],
+            complexity: o[1],
+            rank: ind.rank,
+            feasible: ind.is_feasible(),
+        }
+    });
     let path = dir.join("population.csv");
-    write_atomic(&path, pop.as_bytes()).with_context(|| format!("writing {}", path.display()))?;
+    write_csv(&path, population).with_context(|| format!("writing {}", path.display()))?;
     files.push(path.display().to_string());
 
     // Fig. 16: the Pareto front, γ against N, over the final population.

@@ -2,7 +2,6 @@
 //! (Fig. 13), optionally with the unloaded panel (`--no-material`) or one curve per
 //! value of any scenario field (`--vary PATH=V1,V2,…`, Fig. 14).
 
-use std::io::Write;
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
@@ -11,8 +10,23 @@ use clap::Args;
 use super::common::{ScenarioArgs, out_dir, print_json, progress};
 use crate::lumped::sweep::{SweepPoint, sweep};
 use crate::numeric::linspace;
-use crate::output::AtomicFile;
+use crate::output::write_csv;
 use crate::plot::{Chart, Series, save_png_grid};
+
+/// One row of `sweep.csv`.
+#[derive(serde::Serialize)]
+struct SweepRow<'a> {
+    curve: &'a str,
+    omega_rad_s: f64,
+    f0_n: f64,
+    x1_mm: f64,
+    x2_mm: f64,
+    x1_phase_lag_deg: f64,
+    x2_phase_lag_deg: f64,
+    settled: bool,
+    motion: String,
+    complexity: usize,
+}
 
 /// Arguments of `flipflow sweep`.
 #[derive(Debug, Args)]
@@ -146,30 +160,21 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         Some((i, n)) => dir.join(format!("sweep.shard-{i}-of-{n}.csv")),
         None => dir.join("sweep.csv"),
     };
-    let mut f = AtomicFile::create(&csv).with_context(|| format!("writing {}", csv.display()))?;
-    writeln!(
-        f.writer(),
-        "curve,omega_rad_s,f0_n,x1_mm,x2_mm,x1_phase_lag_deg,x2_phase_lag_deg,settled,motion,complexity"
-    )?;
-    for c in &curves {
-        for p in &c.points {
-            writeln!(
-                f.writer(),
-                "\"{}\",{},{:.6},{:.6},{:.6},{:.4},{:.4},{},{},{}",
-                c.label,
-                p.omega_rad_s,
-                p.f0_n,
-                p.x1_m * 1e3,
-                p.x2_m * 1e3,
-                p.x1_phase_deg,
-                p.x2_phase_deg,
-                p.settled,
-                p.motion,
-                p.complexity
-            )?;
-        }
-    }
-    f.commit()?;
+    let rows = curves.iter().flat_map(|c| {
+        c.points.iter().map(|p| SweepRow {
+            curve: &c.label,
+            omega_rad_s: p.omega_rad_s,
+            f0_n: p.f0_n,
+            x1_mm: p.x1_m * 1e3,
+            x2_mm: p.x2_m * 1e3,
+            x1_phase_lag_deg: p.x1_phase_deg,
+            x2_phase_lag_deg: p.x2_phase_deg,
+            settled: p.settled,
+            motion: p.motion.to_string(),
+            complexity: p.complexity,
+        })
+    });
+    write_csv(&csv, rows).with_context(|| format!("writing {}", csv.display()))?;
     let mut c1 = Chart::new("x1 amplitude against ω (Fig. 13a)", "ω (rad/s)", "x1 (mm)");
     let mut c2 = Chart::new("x2 amplitude against ω (Fig. 13b)", "ω (rad/s)", "x2 (mm)");
     for c in &curves {

@@ -68,28 +68,40 @@ pub fn hyperelastic_table(results: &[FitResult], data: &[ModeData]) -> String {
 }
 
 /// One CSV row per model: rank, model, mean error, per-mode errors, stability, then
-/// `name=value` parameters in SI.
+/// `name=value` parameters in SI; written by the `csv` crate, floats in their shortest
+/// round-trip form.
 pub fn hyperelastic_csv(results: &[FitResult], data: &[ModeData]) -> String {
-    let mut s = "rank,model,mean_relative_rms".to_string();
-    for d in data {
-        s += &format!(",{}_relative_rms", d.mode.name());
-    }
-    s += ",drucker_stable,parameters_si\n";
+    let mut w = csv::Writer::from_writer(Vec::new());
+    let float = |v: f64| ryu::Buffer::new().format(v).to_string();
+    let mut header = vec![
+        "rank".to_string(),
+        "model".into(),
+        "mean_relative_rms".into(),
+    ];
+    header.extend(
+        data.iter()
+            .map(|d| format!("{}_relative_rms", d.mode.name())),
+    );
+    header.extend(["drucker_stable".into(), "parameters_si".into()]);
+    let mut records = vec![header];
     for (i, r) in results.iter().enumerate() {
-        s += &format!("{},{},{:.6e}", i + 1, r.model.name(), r.mean_error);
-        for e in &r.errors {
-            s += &format!(",{:.6e}", e.relative_rms);
-        }
+        let mut rec = vec![(i + 1).to_string(), r.model.name(), float(r.mean_error)];
+        rec.extend(r.errors.iter().map(|e| float(e.relative_rms)));
         let p: Vec<String> = r
             .model
             .parameter_names()
             .iter()
             .zip(r.model.parameters())
-            .map(|(n, v)| format!("{n}={v:.8e}"))
+            .map(|(n, v)| format!("{n}={}", float(v)))
             .collect();
-        s += &format!(",{},{}\n", r.stability.stable, p.join(" "));
+        rec.extend([r.stability.stable.to_string(), p.join(" ")]);
+        records.push(rec);
     }
-    s
+    for rec in &records {
+        w.write_record(rec).expect("writing to memory cannot fail");
+    }
+    String::from_utf8(w.into_inner().expect("writing to memory cannot fail"))
+        .expect("CSV of UTF-8 fields is UTF-8")
 }
 
 /// The best Drucker-stable model (or the best one if none is stable).

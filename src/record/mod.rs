@@ -2,7 +2,8 @@
 //! and numeric topics for the Plot panel.
 //!
 //! Owns the file format only; engines (testbed, lumped) decide what to log and when.
-//! - [`McapRecorder`]: chunked, zstd-compressed MCAP written under a temporary name and
+//! - [`McapRecorder`]: chunked MCAP (zstd level [`ZSTD_LEVEL`] for 3D scenes, stored
+//!   chunks for whole traces: [`ChunkCompression`]) written under a temporary name and
 //!   renamed on [`McapRecorder::finish`]. A run interrupted by Ctrl-C calls `finish`
 //!   too, so the partial recording is complete up to its last message; a run killed
 //!   without warning leaves the temporary file readable up to its last whole chunk.
@@ -35,7 +36,8 @@ pub use error::RecordError;
 pub use metadata::{METADATA_RECORD_NAME, Metadata, SCENARIO_ATTACHMENT_NAME};
 pub use plot_units::{PLOT_MESSAGE, PLOT_TOPIC, PlotField, TraceTopics, plot_field};
 pub use recorder::{
-    CHUNK_SIZE_BYTES, McapRecorder, MessageChannel, RecordingSummary, ScalarChannel,
+    CHUNK_SIZE_BYTES, ChunkCompression, McapRecorder, MessageChannel, RecordingSummary,
+    ScalarChannel, ZSTD_LEVEL,
 };
 pub use scalar_schema::{PACKAGE, ScalarSchema, fields_of_descriptor_set, is_identifier};
 pub use time::{NS_PER_S, foxglove_timestamp, sim_time_ns};

@@ -18,6 +18,20 @@ use crate::output::temp_path_for;
 /// loses well under a second of display-rate data, large enough for good compression.
 pub const CHUNK_SIZE_BYTES: u64 = 256 * 1024;
 
+/// zstd level of compressed chunks: 1, the fastest; higher levels buy a few per cent
+/// of size for several times the time.
+pub const ZSTD_LEVEL: u32 = 1;
+
+/// How an [`McapRecorder`] stores its chunks.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChunkCompression {
+    /// zstd at [`ZSTD_LEVEL`]: for 3D scenes, which repeat themselves and pack well.
+    Zstd,
+    /// Stored as they are: for numeric samples (trace doubles shrink by only about a
+    /// quarter under zstd, at a cost several times that of writing them).
+    None,
+}
+
 /// Handle of a scalar channel made by [`McapRecorder::add_scalar_channel`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ScalarChannel(usize);
@@ -71,8 +85,17 @@ pub struct McapRecorder {
 
 impl McapRecorder {
     /// Start a recording at `dest` (its folder is created), writing `meta` as the
-    /// metadata record and the scenario RON as an attachment.
+    /// metadata record and the scenario RON as an attachment; chunks zstd-compressed.
     pub fn create(dest: &Path, meta: &Metadata) -> Result<Self, RecordError> {
+        Self::create_with(dest, meta, ChunkCompression::Zstd)
+    }
+
+    /// As [`McapRecorder::create`], with the chunks stored as `compression` says.
+    pub fn create_with(
+        dest: &Path,
+        meta: &Metadata,
+        compression: ChunkCompression,
+    ) -> Result<Self, RecordError> {
         let io = |source| RecordError::Io {
             path: dest.to_path_buf(),
             source,
@@ -95,9 +118,13 @@ impl McapRecorder {
             .profile("")
             .library(format!("flipflow {}", meta.version))
             .chunk_size(Some(CHUNK_SIZE_BYTES))
-            .compression(Some(mcap::Compression::Zstd))
+            .compression(match compression {
+                ChunkCompression::Zstd => Some(mcap::Compression::Zstd),
+                ChunkCompression::None => None,
+            })
+            .compression_level(ZSTD_LEVEL)
             .compression_threads(0)
-            .create(BufWriter::new(file))
+            .create(BufWriter::with_capacity(CHUNK_SIZE_BYTES as usize, file))
             .map_err(|e| rec.mcap(e))?;
         rec.writer = Some(writer);
         let metadata = mcap::records::Metadata {

@@ -2,7 +2,10 @@
 
 use std::path::Path;
 
-use super::{McapRecorder, Metadata, RecordError, RecordingSummary, ScalarSchema, TraceTopics};
+use super::{
+    ChunkCompression, McapRecorder, Metadata, RecordError, RecordingSummary, ScalarSchema,
+    TraceTopics,
+};
 use crate::trace::Trace;
 
 /// Topic of trace samples written by [`write_trace_mcap`] (and by the testbed's
@@ -14,12 +17,13 @@ pub const TRACE_MESSAGE: &str = "Trace";
 /// Write every channel of `trace` to an MCAP file at `path` (atomically) as fields of
 /// [`TRACE_TOPIC`], and in plot units on [`PLOT_TOPIC`](super::PLOT_TOPIC), so
 /// Foxglove's Plot panel draws `/plot.x1_mm` (and `/trace.x1_m`) against time.
+/// Chunks are stored uncompressed ([`ChunkCompression::None`]).
 pub fn write_trace_mcap(
     trace: &Trace,
     path: &Path,
     meta: &Metadata,
 ) -> Result<RecordingSummary, RecordError> {
-    let mut rec = McapRecorder::create(path, meta)?;
+    let mut rec = McapRecorder::create_with(path, meta, ChunkCompression::None)?;
     let fields: Vec<(&str, &str)> = trace
         .channels
         .iter()
