@@ -21,8 +21,6 @@ use crate::engine::RunEnd;
 use crate::scenario::{PAPER_PANEL_SPAN_M, PAPER_PANEL_WIDTH_M, PAPER_PARTICLE_COUNT};
 use crate::watchdog::{self, Divergence};
 
-/// Standard gravity, m/s², along −y.
-pub const GRAVITY_M_S2: f64 = 9.81;
 /// Vibration amplitude of the deck, m: the paper's loaded-panel target x2 = 9.58 mm.
 pub const DEFAULT_AMPLITUDE_M: f64 = 9.58e-3;
 /// Excitation frequency, rad/s (the paper's 70 rad/s operating point).
@@ -183,7 +181,7 @@ impl Tray {
             ip.length_unit = l;
         }
         let mut world = PhysicsWorld {
-            gravity: Vector::new(0.0, -GRAVITY_M_S2, 0.0),
+            gravity: Vector::new(0.0, -crate::constants::GRAVITY_M_S2, 0.0),
             integration_parameters: ip,
             ..PhysicsWorld::default()
         };
@@ -314,7 +312,7 @@ impl Tray {
                 radius_m: watchdog::particle_world_radius_m(
                     self.config.length_m.max(self.config.width_m),
                     DEFAULT_MAX_SPEED_M_S,
-                    GRAVITY_M_S2,
+                    crate::constants::GRAVITY_M_S2,
                 ),
                 floor_y_m: bottom - WALL_HEIGHT_M,
             };
