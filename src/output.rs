@@ -173,6 +173,31 @@ pub fn write_csv<R: Serialize>(dest: &Path, rows: impl IntoIterator<Item = R>) -
     commit_csv(w)
 }
 
+/// [`write_csv`] that always writes the header, taken from `template`'s field names, so
+/// a table with no rows (a run stopped before its first row) is its header alone.
+pub fn write_csv_headed<R: Serialize>(
+    dest: &Path,
+    template: &R,
+    rows: impl IntoIterator<Item = R>,
+) -> io::Result<()> {
+    let mut probe = csv::Writer::from_writer(Vec::new());
+    probe.serialize(template)?;
+    let bytes = probe.into_inner().map_err(|e| e.into_error())?;
+    let header = csv::Reader::from_reader(bytes.as_slice())
+        .headers()
+        .map_err(io::Error::other)?
+        .clone();
+    let mut w = csv::WriterBuilder::new()
+        .has_headers(false)
+        .buffer_capacity(WRITE_BUFFER_BYTES)
+        .from_writer(AtomicFile::create(dest)?);
+    w.write_record(&header)?;
+    for r in rows {
+        w.serialize(r)?;
+    }
+    commit_csv(w)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -215,7 +240,7 @@ mod tests {
         dir.join(name)
     }
 
-    #[derive(Serialize)]
+    #[derive(Serialize, Clone, Copy)]
     struct Row<'a> {
         label: &'a str,
         value_m: f64,
@@ -259,6 +284,35 @@ mod tests {
         assert!(
             temp_files_in(path.parent().unwrap()).is_empty(),
             "temporary file left behind"
+        );
+    }
+
+    #[test]
+    fn a_headed_csv_without_rows_is_its_header() {
+        let path = scratch("headed.csv");
+        let template = Row {
+            label: "",
+            value_m: 0.0,
+            count: 0,
+            note: None,
+        };
+        write_csv_headed(&path, &template, std::iter::empty::<Row>()).unwrap();
+        assert_eq!(
+            fs::read_to_string(&path).unwrap(),
+            "label,value_m,count,note\n"
+        );
+        write_csv_headed(
+            &path,
+            &template,
+            [Row {
+                count: 7,
+                ..template
+            }],
+        )
+        .unwrap();
+        assert_eq!(
+            fs::read_to_string(&path).unwrap(),
+            "label,value_m,count,note\n,0.0,7,\n"
         );
     }
 

@@ -271,7 +271,7 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
 }
 
 /// One row of `identify.csv` (the chosen force's figures first, then both forces').
-#[derive(serde::Serialize)]
+#[derive(serde::Serialize, Default)]
 struct IdentifyCsvRow {
     particles: usize,
     particle_mass_kg: f64,
@@ -333,7 +333,8 @@ fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<V
         loss_angle_std_deg: r.loss_angle_std_deg,
     });
     let path = dir.join("identify.csv");
-    crate::output::write_csv(&path, rows).with_context(|| format!("writing {}", path.display()))?;
+    crate::output::write_csv_headed(&path, &IdentifyCsvRow::default(), rows)
+        .with_context(|| format!("writing {}", path.display()))?;
     files.push(path.display().to_string());
     for run in &id.runs {
         let path = dir.join(format!("identify_trace_{}.csv", run.particles));
