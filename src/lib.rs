@@ -24,6 +24,7 @@ pub mod optimize;
 pub mod output;
 pub mod panel;
 pub mod plot;
+pub mod reference;
 pub mod record;
 pub mod scenario;
 pub mod special;

@@ -327,7 +327,18 @@ pub fn parse_relaxation(text: &str, file: &Path) -> Result<RelaxationCurve, Data
     let g_r = if yname == "g_r" {
         y
     } else {
-        normalize_relaxation(&y)
+        let g_r = normalize_relaxation(&y);
+        if let Some(i) = g_r.iter().position(|g| !g.is_finite()) {
+            return Err(out_of_range(
+                file,
+                lines[i],
+                ycol,
+                &yname,
+                y[i],
+                "divided by the value at t = 0 (Eq. 9) is not finite; the first value is too small to normalize by",
+            ));
+        }
+        g_r
     };
     Ok(RelaxationCurve {
         file: file.to_path_buf(),

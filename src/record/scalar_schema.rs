@@ -192,7 +192,10 @@ impl ScalarSchema {
                             _ => return Err(err("unknown timestamp field")),
                         }
                     }
-                    t_ns = sec * 1_000_000_000 + nsec;
+                    t_ns = sec
+                        .checked_mul(1_000_000_000)
+                        .and_then(|ns| ns.checked_add(nsec))
+                        .ok_or_else(|| err("timestamp beyond the u64 nanosecond range"))?;
                 }
                 (t, WIRE_FIXED64)
                     if t >= FIRST_VALUE_TAG && ((t - FIRST_VALUE_TAG) as usize) < values.len() =>

@@ -14,6 +14,9 @@ pub const TRACE_TOPIC: &str = "/trace";
 /// Message name (schema `flipflow.Trace`) of [`TRACE_TOPIC`].
 pub const TRACE_MESSAGE: &str = "Trace";
 
+/// The longest record [`read_trace_mcap`] accepts, bytes, if the file is shorter.
+const RECORD_LIMIT_FLOOR_BYTES: usize = 64 << 20;
+
 /// Write every channel of `trace` to an MCAP file at `path` (atomically) as fields of
 /// [`TRACE_TOPIC`], and in plot units on [`PLOT_TOPIC`](super::PLOT_TOPIC), so
 /// Foxglove's Plot panel draws `/plot.x1_mm` (and `/trace.x1_m`) against time.
@@ -57,16 +60,27 @@ pub fn write_trace_mcap_with_end(
 /// Read the [`TRACE_TOPIC`] channel of an MCAP file back into a [`Trace`] (times in
 /// seconds from the log times, units from the channel metadata).
 pub fn read_trace_mcap(path: &Path) -> Result<Trace, RecordError> {
-    let bytes = std::fs::read(path).map_err(|source| RecordError::Io {
+    let io_err = |source| RecordError::Io {
         path: path.to_path_buf(),
         source,
-    })?;
+    };
+    let file = std::fs::File::open(path).map_err(io_err)?;
+    let len = file.metadata().map_err(io_err)?.len();
     let mcap_err = |source| RecordError::Mcap {
         path: path.to_path_buf(),
         source,
     };
+    // Every record length is read from the file: bound them, so a damaged length field
+    // is an error instead of an allocation of its value (up to 2^64 bytes). A record is
+    // no longer than the file, and a message decompressed from a chunk no longer than
+    // RECORD_LIMIT_FLOOR_BYTES (a trace message is a few hundred bytes).
+    let limit = usize::try_from(len)
+        .unwrap_or(usize::MAX)
+        .max(RECORD_LIMIT_FLOOR_BYTES);
+    let options = mcap::sans_io::LinearReaderOptions::default().with_record_length_limit(limit);
+    let reader = mcap::io::MessageReader::new_with_options(std::io::BufReader::new(file), options);
     let mut trace: Option<(ScalarSchema, Trace)> = None;
-    for msg in mcap::MessageStream::new(&bytes).map_err(mcap_err)? {
+    for msg in reader {
         let msg = msg.map_err(mcap_err)?;
         if msg.channel.topic != TRACE_TOPIC {
             continue;

@@ -3,17 +3,14 @@
 
 use crate::common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-fn scratch(name: &str) -> PathBuf {
-    common::scratch("bad", name)
-}
 
 /// Run `flipflow lumped FILE --out DIR ARGS…`; assert failure, a single stderr line
 /// containing every `expect` fragment, and an empty output folder.
 fn fails(name: &str, ron: Option<&str>, args: &[&str], expect: &[&str]) {
-    let dir = scratch(name);
+    let dir = common::scratch("bad", name);
     let file = match ron {
         Some(text) => {
             let f = dir.join(format!("{name}.ron"));
@@ -164,7 +161,7 @@ fn set_path_that_does_not_exist() {
 
 #[test]
 fn unreadable_file() {
-    let dir = scratch("unreadable");
+    let dir = common::scratch("bad", "unreadable");
     let missing = dir.join("missing.ron");
     let o = Command::new(env!("CARGO_BIN_EXE_flipflow"))
         .args(["lumped"])

@@ -1,7 +1,8 @@
 //! Contract: the lumped commands write what they promise, `show` round-trips, and
 //! `--set`/`--vary` reach the scenario.
 
-use std::path::PathBuf;
+use crate::common;
+
 use std::process::Command;
 
 fn flipflow(args: &[&str]) -> (bool, String, String) {
@@ -17,11 +18,6 @@ fn flipflow(args: &[&str]) -> (bool, String, String) {
     )
 }
 
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("flipflow-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
-}
 
 #[test]
 fn show_round_trips_with_overrides() {
@@ -46,7 +42,7 @@ fn show_round_trips_with_overrides() {
 
 #[test]
 fn lumped_writes_trace_and_plots() {
-    let dir = scratch("lumped");
+    let dir = common::scratch("cli", "lumped");
     let (ok, out, err) = flipflow(&[
         "lumped",
         "worlds/baseline.ron",
@@ -94,7 +90,7 @@ fn lumped_writes_trace_and_plots() {
 
 #[test]
 fn sweep_vary_gives_one_curve_per_value() {
-    let dir = scratch("sweep");
+    let dir = common::scratch("cli", "sweep");
     let (ok, out, err) = flipflow(&[
         "sweep",
         "worlds/baseline.ron",
@@ -128,7 +124,7 @@ fn sweep_vary_gives_one_curve_per_value() {
 
 #[test]
 fn sweep_rejects_a_bad_range_before_running() {
-    let dir = scratch("badsweep");
+    let dir = common::scratch("cli", "badsweep").join("out");
     let (ok, _, err) = flipflow(&[
         "sweep",
         "worlds/baseline.ron",
@@ -144,7 +140,7 @@ fn sweep_rejects_a_bad_range_before_running() {
 
 #[test]
 fn sweep_shards_partition_the_points() {
-    let dir = scratch("shards");
+    let dir = common::scratch("cli", "shards");
     let d = dir.to_str().unwrap();
     let mut rows = Vec::new();
     for shard in ["0/2", "1/2"] {

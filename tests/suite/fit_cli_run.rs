@@ -16,13 +16,10 @@ fn sample(name: &str) -> PathBuf {
         .join(name)
 }
 
-fn scratch(name: &str) -> PathBuf {
-    common::scratch("fit", name)
-}
 
 #[test]
 fn hyperelastic_json_ranks_ogden3_first_and_writes_outputs() {
-    let out = scratch("ok").join("out");
+    let out = common::scratch("fit", "ok").join("out");
     let o = bin()
         .args(["fit", "hyperelastic", "--json", "--uniaxial"])
         .arg(sample("uniaxial.csv"))
@@ -56,7 +53,7 @@ fn hyperelastic_json_ranks_ogden3_first_and_writes_outputs() {
 
 #[test]
 fn bad_hyperelastic_input_fails_without_output() {
-    let dir = scratch("bad");
+    let dir = common::scratch("fit", "bad");
     let bad = dir.join("u.csv");
     std::fs::write(&bad, "strain,nominal_stress_mpa\n0.1,1.0\n0.2,NaN\n").unwrap();
     let out = dir.join("out");
@@ -76,7 +73,7 @@ fn bad_hyperelastic_input_fails_without_output() {
 
 #[test]
 fn prony_fails_on_unsorted_times_and_succeeds_on_the_sample() {
-    let dir = scratch("prony");
+    let dir = common::scratch("fit", "prony");
     let bad = dir.join("r.csv");
     std::fs::write(&bad, "time_s,force_n\n0,100\n20,90\n10,95\n").unwrap();
     let out = dir.join("out");
@@ -108,7 +105,7 @@ fn prony_fails_on_unsorted_times_and_succeeds_on_the_sample() {
 
 #[test]
 fn bad_terms_are_rejected() {
-    let out = scratch("terms").join("out");
+    let out = common::scratch("fit", "terms").join("out");
     let o = bin()
         .args(["fit", "prony", "--terms", "0..5", "--relaxation"])
         .arg(sample("relaxation.csv"))
@@ -123,7 +120,7 @@ fn bad_terms_are_rejected() {
 
 #[test]
 fn equibiaxial_file_is_used_directly_and_conflicts_with_compression() {
-    let out = scratch("equi").join("out");
+    let out = common::scratch("fit", "equi").join("out");
     let o = bin()
         .args([
             "fit",
@@ -146,7 +143,7 @@ fn equibiaxial_file_is_used_directly_and_conflicts_with_compression() {
     assert_eq!(v["data"][1]["points"], 20);
     assert_eq!(v["models"].as_array().unwrap().len(), 2);
 
-    let out2 = scratch("conflict").join("out");
+    let out2 = common::scratch("fit", "conflict").join("out");
     let o = bin()
         .args(["fit", "hyperelastic", "--uniaxial"])
         .arg(sample("uniaxial.csv"))

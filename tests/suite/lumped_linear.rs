@@ -2,42 +2,19 @@
 //! linear 2-DOF system, and the steady amplitudes of the Newmark solution equal the
 //! closed-form frequency response X = (K − ω²M + iωC)⁻¹ F within 0.1 %.
 
+use crate::common;
+
 use flipflow::engine::RunOptions;
 use flipflow::lumped::simulate;
 use flipflow::scenario::{Scenario, X0Policy};
 use flipflow::spring::polynomial;
 
-/// |X1|, |X2| and phase lags (degrees) of the linear system, solved with complex 2×2
-/// Cramer's rule.
+/// |X1|, |X2| and phase lags (degrees) of the linear system (`flipflow::reference`).
 fn closed_form(s: &Scenario, k_e_n_per_m: f64) -> ([f64; 2], [f64; 2]) {
     let m = &s.machine;
-    let (m1, m2) = (m.main_frame.mass_kg, m.floating_frame.mass_kg);
-    let w = m.exciter.omega_rad_s;
-    let f0 = m.exciter.force_amplitude_n();
-    let k2 = m.panel.stiffness_n_per_m + m.shear_springs.count as f64 * k_e_n_per_m;
-    // Z = K − ω²M + iωC as (re, im) pairs.
-    let z11 = (
-        m.support.stiffness_n_per_m - w * w * (m1 + m2),
-        w * m.support.damping_n_s_per_m,
-    );
-    let z12 = (-w * w * m2, 0.0);
-    let z22 = (k2 - w * w * m2, w * m.panel.damping_n_s_per_m);
-    let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
-    let div = |a: (f64, f64), b: (f64, f64)| {
-        let d = b.0 * b.0 + b.1 * b.1;
-        ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
-    };
-    let det = {
-        let a = mul(z11, z22);
-        let b = mul(z12, z12);
-        (a.0 - b.0, a.1 - b.1)
-    };
-    let x1 = div(mul((f0, 0.0), z22), det);
-    let x2 = div(mul((-f0, 0.0), z12), det);
-    let abs = |c: (f64, f64)| (c.0 * c.0 + c.1 * c.1).sqrt();
-    // x = Re(X e^{iωt}) = |X| cos(ωt + arg X): the lag is −arg X.
-    let lag = |c: (f64, f64)| (-c.1.atan2(c.0)).to_degrees();
-    ([abs(x1), abs(x2)], [lag(x1), lag(x2)])
+    let [x1, x2] = common::linear_two_dof(s, k_e_n_per_m)
+        .response(m.exciter.force_amplitude_n(), m.exciter.omega_rad_s);
+    ([x1.amplitude, x2.amplitude], [x1.lag_deg, x2.lag_deg])
 }
 
 fn linear_scenario(omega: f64) -> Scenario {

@@ -9,9 +9,6 @@ use crate::common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-fn scratch(name: &str) -> PathBuf {
-    common::scratch("machine", name)
-}
 
 fn world(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -21,7 +18,7 @@ fn world(name: &str) -> PathBuf {
 
 #[test]
 fn run_reports_screening_and_records_the_deck() {
-    let dir = scratch("run");
+    let dir = common::scratch("machine", "run");
     let out = dir.join("loaded.mcap");
     let o = Command::new(env!("CARGO_BIN_EXE_flipflow"))
         .args(["run"])
@@ -72,7 +69,7 @@ fn run_reports_screening_and_records_the_deck() {
 /// `flipflow run worlds/loaded_800.ron --set SETTING` fails with one line holding every
 /// string of `expected`, and writes no recording.
 fn assert_refused(case: &str, setting: &str, expected: &[&str]) {
-    let dir = scratch(case);
+    let dir = common::scratch("machine", case);
     let out = dir.join("loaded.mcap");
     let o = Command::new(env!("CARGO_BIN_EXE_flipflow"))
         .args(["run"])

@@ -1,6 +1,7 @@
 //! flipflow's integration tests, one module per contract, linked into one test binary
 //! (one link instead of one per file). Run one module with
-//! `cargo test --release --test suite MODULE::`.
+//! `cargo test --release --test suite MODULE::`. The `prop_*` and `fuzz_*` modules are
+//! property tests (proptest, fixed seeds, case counts printed with `--nocapture`).
 
 mod channels;
 mod cli_bad_input;
@@ -21,6 +22,10 @@ mod dem_screening;
 mod dem_spawn;
 mod fit_cli_args;
 mod fit_cli_run;
+mod fuzz_material_csv;
+mod fuzz_mcap_read;
+mod fuzz_scenario_loader;
+mod fuzz_set_overrides;
 mod identify_cli;
 mod identify_full;
 mod identify_replicates;
@@ -31,6 +36,7 @@ mod lumped_determinism;
 mod lumped_fractional;
 mod lumped_linear;
 mod lumped_motion_class;
+mod lumped_newmark_order;
 mod machine_cli;
 mod machine_coupling;
 mod material_csv;
@@ -52,9 +58,16 @@ mod panel_relaxation;
 mod panel_settle_stiff;
 mod panel_stretch;
 mod panel_weight;
+mod prop_berg_symmetry;
+mod prop_mcap_scalar;
+mod prop_nsga2_front;
+mod prop_ron_roundtrip;
 mod record_roundtrip;
 mod run_cli_commands;
 mod run_cli_interrupt;
+mod scenario_set_variants;
+mod spring_tangent;
+mod spring_x0_tracker;
 mod testbed_compare;
 mod testbed_force_balance;
 mod testbed_layout_topics;

@@ -1,11 +1,15 @@
 //! Each model's stresses against finite-difference derivatives of its strain energy
-//! (property test over stretches 0.5–3 and seeded random parameters), plus identities
-//! between models and the small-strain limits.
+//! (a grid of stretches 0.5–3 with seeded random parameters, and a property test over
+//! random models, modes and stretches 0.3–4), plus identities between models and the
+//! small-strain limits.
+
+use crate::common;
 
 use flipflow::material::{
     ArrudaBoyce, HyperelasticModel, Mode, MooneyRivlin, NeoHooke, Ogden, OgdenTerm, Yeoh,
     ogden::TABLE1_OGDEN,
 };
+use proptest::prelude::*;
 use rand::{RngExt, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -80,6 +84,75 @@ fn stress_is_the_derivative_of_strain_energy() {
             }
         }
     }
+}
+
+/// Cases of the random-stretch property (each one model, one mode, one stretch).
+const PROPERTY_CASES: u32 = 3000;
+
+/// A random model of any family, from raw draws (`m` moduli in MPa, `a` exponents).
+fn model_of(family: usize, m: [f64; 3], a: [f64; 3], lock: f64) -> Box<dyn HyperelasticModel> {
+    match family {
+        0 => Box::new(NeoHooke {
+            c10_pa: m[0].abs() * MPA,
+        }),
+        1 => Box::new(MooneyRivlin {
+            c10_pa: m[0] * MPA,
+            c01_pa: m[1] * MPA,
+        }),
+        2 => Box::new(Yeoh { c_pa: m.map(|x| x * MPA) }),
+        3..=5 => Box::new(Ogden::new(
+            (0..family - 2)
+                .map(|i| OgdenTerm {
+                    mu_pa: m[i] * MPA,
+                    alpha: a[i],
+                })
+                .collect(),
+        )),
+        _ => Box::new(ArrudaBoyce {
+            mu_pa: m[0].abs() * MPA,
+            lambda_m: lock,
+        }),
+    }
+}
+
+#[test]
+fn stress_is_the_derivative_of_strain_energy_at_random_stretches() {
+    let modulus = prop_oneof![-5.0..-0.01f64, 0.01..5.0f64];
+    let exponent = prop_oneof![-6.0..-0.5f64, 0.5..6.0f64];
+    common::check(
+        "stress_is_dw_dlambda",
+        PROPERTY_CASES,
+        (
+            0usize..7,
+            [modulus.clone(), modulus.clone(), modulus],
+            [exponent.clone(), exponent.clone(), exponent],
+            1.5..10.0f64,
+            0usize..3,
+            0.3..4.0f64,
+        ),
+        |(family, m, a, lock, mode, l)| {
+            let model = model_of(family, m, a, lock);
+            let mode = Mode::ALL[mode];
+            let k = mode.path(1.0).loaded_directions;
+            let h = 1e-5 * l;
+            let fd = (path_energy(model.as_ref(), mode, l + h)
+                - path_energy(model.as_ref(), mode, l - h))
+                / (2.0 * h)
+                / k;
+            let p = model.nominal_stress_pa(mode, l);
+            let scale = p.abs() + model.initial_shear_modulus_pa().abs() + MPA;
+            prop_assert!(
+                (p - fd).abs() < 1e-6 * scale,
+                "{} {:?} λ={}: stress {} vs FD {}",
+                model.name(),
+                mode,
+                l,
+                p,
+                fd
+            );
+            Ok(())
+        },
+    );
 }
 
 #[test]

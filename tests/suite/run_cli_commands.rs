@@ -10,9 +10,6 @@ use std::process::{Command, Output};
 
 const FRAMES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/frames.ron");
 
-fn scratch(name: &str) -> PathBuf {
-    common::scratch("runcli", name)
-}
 
 fn flipflow(args: &[&str], extra: &[&Path]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_flipflow"))
@@ -24,7 +21,7 @@ fn flipflow(args: &[&str], extra: &[&Path]) -> Output {
 
 #[test]
 fn short_run_writes_a_recording_and_a_json_summary() {
-    let dir = scratch("ok");
+    let dir = common::scratch("runcli", "ok");
     let out = dir.join("frames.mcap");
     let o = flipflow(
         &["run", FRAMES, "--duration", "0.3", "--json", "--out"],
@@ -51,7 +48,7 @@ fn short_run_writes_a_recording_and_a_json_summary() {
 /// `flipflow run FILE --out DIR/x.mcap ARGS…` fails with one stderr line holding
 /// every `expect` fragment, and writes nothing.
 fn run_fails(name: &str, ron: Option<&str>, args: &[&str], expect: &[&str]) {
-    let dir = scratch(name);
+    let dir = common::scratch("runcli", name);
     let file = match ron {
         Some(text) => {
             let f = dir.join(format!("{name}.ron"));

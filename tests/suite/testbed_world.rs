@@ -90,41 +90,10 @@ fn linear_scenario(omega: f64, panel_damping: f64) -> Scenario {
 
 fn closed_form(s: &Scenario) -> [(f64, f64); 2] {
     let m = &s.machine;
-    let w = m.exciter.omega_rad_s;
-    let (m1, m2) = (m.main_frame.mass_kg, m.floating_frame.mass_kg);
-    let x0_mm = 5.0_f64;
-    let p = &m.shear_springs.elastic_poly;
-    let ke_n_per_mm = p[0] + p[1] * x0_mm + p[2] * x0_mm.powi(2) + p[3] * x0_mm.powi(3);
-    let ks = m.shear_springs.count as f64 * ke_n_per_mm * 1e3 + m.panel.stiffness_n_per_m;
-    let cs = m.panel.damping_n_s_per_m;
-    // Complex arithmetic by hand: (re, im).
-    let mul = |a: (f64, f64), b: (f64, f64)| (a.0 * b.0 - a.1 * b.1, a.0 * b.1 + a.1 * b.0);
-    let div = |a: (f64, f64), b: (f64, f64)| {
-        let d = b.0 * b.0 + b.1 * b.1;
-        ((a.0 * b.0 + a.1 * b.1) / d, (a.1 * b.0 - a.0 * b.1) / d)
-    };
-    let z11 = (
-        m.support.stiffness_n_per_m - w * w * (m1 + m2),
-        w * m.support.damping_n_s_per_m,
-    );
-    let z12 = (-w * w * m2, 0.0);
-    let z22 = (ks - w * w * m2, w * cs);
-    let det = {
-        let a = mul(z11, z22);
-        let b = mul(z12, z12);
-        (a.0 - b.0, a.1 - b.1)
-    };
-    let f0 = m.exciter.force_amplitude_n();
-    let x1 = div(mul(z22, (f0, 0.0)), det);
-    let x2 = div(mul((-z12.0, -z12.1), (f0, 0.0)), det);
-    // x = Re(X e^{iωt}) = |X| cos(ωt − φ) with φ = −arg X.
-    let polar = |x: (f64, f64)| {
-        (
-            (x.0 * x.0 + x.1 * x.1).sqrt(),
-            (-x.1.atan2(x.0)).to_degrees(),
-        )
-    };
-    [polar(x1), polar(x2)]
+    let k_e = flipflow::spring::polynomial::stiffness_n_per_m(&m.shear_springs.elastic_poly, 5e-3);
+    common::linear_two_dof(s, k_e)
+        .response(m.exciter.force_amplitude_n(), m.exciter.omega_rad_s)
+        .map(|h| (h.amplitude, h.lag_deg))
 }
 
 /// An angle difference wrapped to (−180°, 180°].

@@ -50,3 +50,62 @@ pub fn assert_bit_equal(a: &flipflow::trace::Trace, b: &flipflow::trace::Trace, 
         );
     }
 }
+
+/// Eq. 18 of scenario `s` made linear with each shear spring's stiffness fixed at
+/// `k_e_n_per_m` (friction and fractional force off): the closed-form reference.
+pub fn linear_two_dof(
+    s: &flipflow::scenario::Scenario,
+    k_e_n_per_m: f64,
+) -> flipflow::reference::LinearTwoDof {
+    let m = &s.machine;
+    flipflow::reference::LinearTwoDof {
+        m1_kg: m.main_frame.mass_kg,
+        m2_kg: m.floating_frame.mass_kg,
+        k1_n_per_m: m.support.stiffness_n_per_m,
+        c1_n_s_per_m: m.support.damping_n_s_per_m,
+        k2_n_per_m: m.panel.stiffness_n_per_m + m.shear_springs.count as f64 * k_e_n_per_m,
+        c2_n_s_per_m: m.panel.damping_n_s_per_m,
+    }
+}
+
+/// Run a property over `cases` inputs drawn from `strategy` with a fixed seed (derived
+/// from `name`, so every run tries the same inputs) and no failure files. A failing or
+/// panicking case fails the test with the shrunk input; on success the number of cases
+/// run is printed (`--nocapture` shows it) and returned.
+pub fn check<S: proptest::strategy::Strategy>(
+    name: &str,
+    cases: u32,
+    strategy: S,
+    test: impl Fn(S::Value) -> Result<(), proptest::test_runner::TestCaseError>,
+) -> u32 {
+    use proptest::test_runner::{Config, RngAlgorithm, TestRng, TestRunner};
+    let config = Config {
+        cases,
+        failure_persistence: None,
+        max_shrink_iters: 2000,
+        ..Config::default()
+    };
+    // FNV-1a of the name: a fixed, per-property seed.
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in name.bytes() {
+        h = (h ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+    }
+    let mut seed = [0u8; 32];
+    for (i, chunk) in seed.chunks_mut(8).enumerate() {
+        chunk.copy_from_slice(&(h.rotate_left(i as u32 * 16)).to_le_bytes());
+    }
+    let rng = TestRng::from_seed(RngAlgorithm::ChaCha, &seed);
+    let mut runner = TestRunner::new_with_rng(config, rng);
+    let ran = std::sync::atomic::AtomicU32::new(0);
+    let result = runner.run(&strategy, |v| {
+        ran.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        test(v)
+    });
+    if let Err(e) = result {
+        panic!("property {name} failed: {e}");
+    }
+    let n = ran.into_inner();
+    assert!(n >= cases, "property {name}: only {n} of {cases} cases ran");
+    eprintln!("property {name}: {n} cases, none failed or panicked");
+    n
+}
