@@ -3,16 +3,17 @@
 //! spans duplicated, numbers replaced by extremes), `Scenario::from_ron_str` and then
 //! `validate` either accept the text or return an error that names the place: a syntax
 //! error the origin with a line inside the text and a column ≥ 1, a validation error
-//! the origin and a field path that exists in the scenario.
+//! the origin and a field path that exists in the scenario; an accepted scenario writes
+//! out with `to_ron` and reads back the same. The seed corpus of the `cargo fuzz`
+//! target (`fuzz/corpus/scenario_loader/`) is replayed through the same check.
 
 use crate::common;
+use crate::common::scenario_check::{Outcome, load_is_located};
 use crate::prop_ron_roundtrip::WORLDS;
 
-use flipflow::scenario::{Scenario, ScenarioError};
 use proptest::collection::vec;
 use proptest::prelude::*;
 use proptest::sample::Index;
-use serde_json::Value;
 
 /// Cases of arbitrary text.
 const TEXT_CASES: u32 = 3000;
@@ -20,83 +21,6 @@ const TEXT_CASES: u32 = 3000;
 const MUTATION_CASES: u32 = 3000;
 /// Cases of nested brackets (up to 20 000 deep).
 const NESTING_CASES: u32 = 64;
-
-const ORIGIN: &str = "fuzz/world.ron";
-
-/// Whether `path` (dotted, with `[i]` indices) names a value in the serialised
-/// scenario, walking through enum variants as `--set` does.
-pub fn field_exists(s: &Scenario, path: &str) -> bool {
-    let mut node = serde_json::to_value(s).unwrap();
-    for part in path.split('.') {
-        let (name, index) = match part.split_once('[') {
-            Some((n, rest)) => (n, rest.trim_end_matches(']').parse::<usize>().ok()),
-            None => (part, None),
-        };
-        if let Value::Object(m) = &node
-            && !m.contains_key(name)
-            && m.len() == 1
-            && m.keys().all(|k| k.starts_with(char::is_uppercase))
-        {
-            node = m.values().next().unwrap().clone();
-        }
-        let Some(next) = node.get(name) else {
-            return false;
-        };
-        node = match index {
-            Some(i) => match next.get(i) {
-                Some(v) => v.clone(),
-                None => return false,
-            },
-            None => next.clone(),
-        };
-    }
-    true
-}
-
-/// Parse and validate `text`; `Err` describes a panic-free failure that does not name
-/// its place.
-pub fn load_is_located(text: &str) -> Result<(), String> {
-    let mut s = match Scenario::from_ron_str(text, ORIGIN) {
-        Ok(s) => s,
-        Err(e) => {
-            let msg = e.to_string();
-            let ScenarioError::Syntax {
-                file, line, column, ..
-            } = &e
-            else {
-                return Err(format!("parse error of another kind: {msg}"));
-            };
-            let lines = text.split('\n').count();
-            if file != ORIGIN || *line == 0 || *line > lines || *column == 0 {
-                return Err(format!("badly located ({lines} lines): {msg}"));
-            }
-            if !msg.starts_with(&format!("{ORIGIN}:{line}:{column}: ")) || msg.contains('\n') {
-                return Err(format!("message not `file:line:column: …` on one line: {msg:?}"));
-            }
-            return Ok(());
-        }
-    };
-    // As `Scenario::load_with` does after parsing.
-    s.source = Some(ORIGIN.into());
-    match s.validate() {
-        Ok(()) => {
-            // What loads must also write out (`flipflow show`).
-            let _ = s.to_ron();
-            Ok(())
-        }
-        Err(e) => {
-            let msg = e.to_string();
-            match &e {
-                ScenarioError::Invalid { file, field, .. }
-                    if file == ORIGIN && field_exists(&s, field) && !msg.contains('\n') =>
-                {
-                    Ok(())
-                }
-                _ => Err(format!("validation error without an existing field: {msg:?}")),
-            }
-        }
-    }
-}
 
 fn world_texts() -> Vec<String> {
     WORLDS
@@ -129,7 +53,7 @@ fn arbitrary_text_gives_a_located_error_or_a_scenario() {
         "scenario_loader_text",
         TEXT_CASES,
         prop_oneof![any::<String>(), ron_ish],
-        |text| load_is_located(&text).map_err(TestCaseError::fail),
+        |text| load_is_located(&text).map(drop).map_err(TestCaseError::fail),
     );
 }
 
@@ -139,7 +63,11 @@ fn deep_nesting_is_refused_without_overflowing_the_stack() {
         "scenario_loader_nesting",
         NESTING_CASES,
         (prop::sample::select(vec!["(", "[", "{", "Some(", "machine: ("]), 1usize..20_000),
-        |(open, depth)| load_is_located(&open.repeat(depth)).map_err(TestCaseError::fail),
+        |(open, depth)| {
+            load_is_located(&open.repeat(depth))
+                .map(drop)
+                .map_err(TestCaseError::fail)
+        },
     );
 }
 
@@ -207,6 +135,7 @@ fn mutate(text: &str, m: &Mutation) -> String {
 #[test]
 fn mutated_world_files_give_a_located_error_or_a_scenario() {
     let texts = world_texts();
+    let outcomes = std::sync::Mutex::new([0usize; 3]);
     common::check(
         "scenario_loader_mutations",
         MUTATION_CASES,
@@ -216,7 +145,35 @@ fn mutated_world_files_give_a_located_error_or_a_scenario() {
             for m in &ms {
                 t = mutate(&t, m);
             }
-            load_is_located(&t).map_err(|e| TestCaseError::fail(format!("{e}\n--- text:\n{t}")))
+            let o = load_is_located(&t)
+                .map_err(|e| TestCaseError::fail(format!("{e}\n--- text:\n{t}")))?;
+            let k = match o {
+                Outcome::Syntax => 0,
+                Outcome::Invalid => 1,
+                Outcome::Valid => 2,
+            };
+            outcomes.lock().unwrap()[k] += 1;
+            Ok(())
         },
     );
+    let [syntax, invalid, valid] = outcomes.into_inner().unwrap();
+    eprintln!("mutated worlds: {syntax} syntax errors, {invalid} validation errors, {valid} valid");
+    // The mutations reach every stage: parse errors, validation, valid scenarios.
+    assert!(syntax > 0 && invalid > 0 && valid > 0);
+}
+
+#[test]
+fn the_fuzz_corpus_replays_without_a_failure() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/corpus/scenario_loader");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let bytes = std::fs::read(&path).unwrap();
+        // The loader reads files as UTF-8 text; other bytes are a read error before it.
+        if let Ok(text) = std::str::from_utf8(&bytes) {
+            load_is_located(text).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        }
+        n += 1;
+    }
+    assert!(n >= 5, "seed corpus of {n} files in {}", dir.display());
 }

@@ -5,7 +5,7 @@
 //! names the file and the assignment (`PATH=VALUE` given) or the missing field.
 
 use crate::common;
-use crate::fuzz_scenario_loader::field_exists;
+use crate::common::scenario_check::{ORIGIN, field_exists};
 use crate::prop_ron_roundtrip::{leaves, worlds};
 
 use flipflow::scenario::{Scenario, ScenarioError};
@@ -18,7 +18,6 @@ const TEXT_CASES: u32 = 3000;
 /// Cases of real paths with arbitrary values (1–4 assignments each).
 const PATH_CASES: u32 = 3000;
 
-const ORIGIN: &str = "fuzz/world.ron";
 
 /// Apply `sets` to `s`; `Err` describes a panic-free failure that does not name its
 /// place.

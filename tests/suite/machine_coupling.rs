@@ -2,6 +2,9 @@
 //! - the staggered coupling conserves x momentum: frames and deck contents together
 //!   change momentum by the exciter's and support springs' impulses only (up to the
 //!   one step the deck's force is applied late);
+//! - independently of that bookkeeping, the clamp reactions rapier reports (the joint
+//!   impulses the deck's force is made of) equal the chain's tension law — the end
+//!   link's Ogden + Prony tension at its stretch after the step — at every step;
 //! - a bare pretensioned panel standing for 10 identical panels moves the frames like
 //!   the lumped model with the panel element k_ez = C·P'(λ)·A/L (the chain's
 //!   small-amplitude stiffness from the Ogden planar law), c_dz = 0, whatever the
@@ -16,6 +19,16 @@ use flipflow::machine::{self, DeckState};
 use flipflow::material::model::Mode;
 use flipflow::scenario::Scenario;
 use flipflow::testbed::Testbed;
+
+/// Largest relative difference allowed between a clamp's x reaction and the end link's
+/// law tension at its end-of-step stretch. Measured over the 1500 steps: 1.3e-3 at clamp
+/// A, 6.3e-3 at clamp B (the tension applied is solved from the start of the step with
+/// the law's tangent, backward Euler, while rapier's substeps move the clamp and the
+/// segments along); twice the larger.
+const CLAMP_LAW_TOLERANCE: f64 = 1.3e-2;
+/// The same against the tension the end link's motor was set to apply: rapier's joint
+/// reaction reports it to 2.9e-4 (measured); twice that.
+const CLAMP_APPLIED_TOLERANCE: f64 = 6e-4;
 
 fn loaded(particles: usize) -> Scenario {
     let mut s = Scenario {
@@ -39,12 +52,51 @@ fn frames_and_deck_change_momentum_by_the_external_impulse_only() {
     // One step more than analysed: the trace holds the state at the start of each step.
     let mut pc = vec![0.0];
     let mut deck_force = Vec::new();
+    // Per step: clamp reactions (A, B) and the end links' law tensions (first, last).
+    let mut clamps = Vec::new();
+    let mut laws = Vec::new();
+    let mut applied = Vec::new();
     for _ in 0..=steps {
         tb.step().unwrap();
         let d = tb.world().resource::<DeckState>();
         pc.push(d.contents_momentum_x());
         deck_force.push(d.force_main_n + d.force_floating_n);
+        clamps.push(d.clamp_force_x_n);
+        // The law advanced (on a copy) to each end link's extension after the step: what
+        // the material gives for the stretch the clamps hold, not what rapier applied.
+        let chain = &d.deck.chain;
+        let law_tension = |j: usize| {
+            let e = chain.extension_m(&d.world, j);
+            let mut law = chain.links[j].law.clone();
+            law.advance(e, d.world.integration_parameters.dt).0
+        };
+        laws.push((law_tension(0), law_tension(chain.links.len() - 1)));
+        let last = chain.links.len() - 1;
+        applied.push((chain.links[0].tension_n, chain.links[last].tension_n));
     }
+    // The panel pulls clamp A towards +x and clamp B towards −x with its tension.
+    let mut worst = [0.0_f64; 4];
+    for (n, (((fa, fb), (ta, tb_law)), (pa, pb))) in
+        clamps.iter().zip(&laws).zip(&applied).enumerate()
+    {
+        let rel = |f: f64, t: f64| (f - t).abs() / t.abs();
+        let e = [rel(*fa, *ta), rel(-fb, *tb_law), rel(*fa, *pa), rel(-fb, *pb)];
+        for (w, x) in worst.iter_mut().zip(e) {
+            *w = w.max(x);
+        }
+        assert!(
+            e[0] < CLAMP_LAW_TOLERANCE && e[1] < CLAMP_LAW_TOLERANCE,
+            "step {n}: clamp A {fa:.4} N vs law {ta:.4} N, clamp B {fb:.4} N vs law −{tb_law:.4} N"
+        );
+        assert!(
+            e[2] < CLAMP_APPLIED_TOLERANCE && e[3] < CLAMP_APPLIED_TOLERANCE,
+            "step {n}: clamp A {fa:.4} N vs applied {pa:.4} N, clamp B {fb:.4} N vs applied −{pb:.4} N"
+        );
+    }
+    eprintln!(
+        "clamp reactions against the tension law: worst relative difference A {:.2e}, B {:.2e}; against the applied tension A {:.2e}, B {:.2e}",
+        worst[0], worst[1], worst[2], worst[3]
+    );
     let deck = tb.world().resource::<DeckState>();
     assert_eq!(deck.lost, 0, "no particle left the deck");
     assert_eq!(

@@ -2,6 +2,8 @@
 //! `mod common;`; not every file uses every helper).
 #![allow(dead_code)]
 
+pub mod scenario_check;
+
 use std::path::PathBuf;
 
 /// A fresh, empty scratch folder for test `name` of test file `file`, unique to this
