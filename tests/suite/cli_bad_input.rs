@@ -6,7 +6,6 @@ use crate::common;
 use std::path::Path;
 use std::process::Command;
 
-
 /// Run `flipflow lumped FILE --out DIR ARGS…`; assert failure, a single stderr line
 /// containing every `expect` fragment, and an empty output folder.
 fn fails(name: &str, ron: Option<&str>, args: &[&str], expect: &[&str]) {

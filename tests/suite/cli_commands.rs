@@ -18,7 +18,6 @@ fn flipflow(args: &[&str]) -> (bool, String, String) {
     )
 }
 
-
 #[test]
 fn show_round_trips_with_overrides() {
     let (ok, out, err) = flipflow(&[

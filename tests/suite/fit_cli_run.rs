@@ -16,7 +16,6 @@ fn sample(name: &str) -> PathBuf {
         .join(name)
 }
 
-
 #[test]
 fn hyperelastic_json_ranks_ogden3_first_and_writes_outputs() {
     let out = common::scratch("fit", "ok").join("out");

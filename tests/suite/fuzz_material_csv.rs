@@ -48,7 +48,9 @@ fn located<T>(
     match r {
         Ok(c) => {
             let (at, values) = rows(&c);
-            if at.is_empty() || at.windows(2).any(|w| w[0] >= w[1]) || at[at.len() - 1] > lines.len()
+            if at.is_empty()
+                || at.windows(2).any(|w| w[0] >= w[1])
+                || at[at.len() - 1] > lines.len()
             {
                 return Err(format!("rows at lines {at:?} of {} lines", lines.len()));
             }
@@ -93,7 +95,12 @@ fn readers_are_located(text: &str) -> Result<(), String> {
         }
         (c.lines.clone(), v)
     };
-    located(text, file, parse_stress_curve(text, file, CurveKind::Tension), stress)?;
+    located(
+        text,
+        file,
+        parse_stress_curve(text, file, CurveKind::Tension),
+        stress,
+    )?;
     located(
         text,
         file,
@@ -117,8 +124,18 @@ fn arbitrary_text_gives_a_located_error_or_a_curve() {
 #[test]
 fn csv_shaped_text_gives_a_located_error_or_a_curve() {
     let name = prop::sample::select(vec![
-        "stretch", "strain", "nominal_stress_mpa", "time_s", "force_n", "modulus_pa", "g_r",
-        "STRAIN", " time_s ", "junk", "", "1.0",
+        "stretch",
+        "strain",
+        "nominal_stress_mpa",
+        "time_s",
+        "force_n",
+        "modulus_pa",
+        "g_r",
+        "STRAIN",
+        " time_s ",
+        "junk",
+        "",
+        "1.0",
     ]);
     let cell = prop_oneof![
         4 => -2.0..5.0f64,
@@ -183,8 +200,13 @@ fn arbitrary_bytes_in_a_file_give_a_located_error_or_a_curve() {
                 v.extend(&c.stress_pa);
                 (c.lines.clone(), v)
             };
-            located(&text, &path, read_stress_curve(&path, CurveKind::Tension), stress)
-                .map_err(TestCaseError::fail)?;
+            located(
+                &text,
+                &path,
+                read_stress_curve(&path, CurveKind::Tension),
+                stress,
+            )
+            .map_err(TestCaseError::fail)?;
             located(&text, &path, read_relaxation(&path), |c| {
                 (c.lines.clone(), c.g_r.clone())
             })
@@ -200,6 +222,8 @@ fn a_subnormal_first_force_is_refused_not_normalized_to_infinity() {
     // used to return g_R = inf).
     let text = "time_s,force_n\n0,1e-310\n1,1\n";
     readers_are_located(text).unwrap();
-    let e = parse_relaxation(text, Path::new(FILE)).unwrap_err().to_string();
+    let e = parse_relaxation(text, Path::new(FILE))
+        .unwrap_err()
+        .to_string();
     assert!(e.starts_with("fuzz/data.csv:3:2: force_n = 1 "), "{e}");
 }

@@ -24,7 +24,9 @@ const TIME_CASES: u32 = 3000;
 
 fn one_line_naming(msg: &str, places: &[&str]) -> Result<(), String> {
     if msg.contains('\n') || !places.iter().any(|p| msg.contains(p)) {
-        Err(format!("error not one line naming one of {places:?}: {msg:?}"))
+        Err(format!(
+            "error not one line naming one of {places:?}: {msg:?}"
+        ))
     } else {
         Ok(())
     }
@@ -131,19 +133,14 @@ fn damaged_recordings_give_the_trace_or_an_error_naming_the_file() {
     let dir = common::scratch("fuzzmcap", "damage");
     let good = recording(&dir.join("good.mcap"));
     let path = dir.join("x.mcap");
-    common::check(
-        "mcap_damage",
-        DAMAGE_CASES,
-        vec(damage(), 1..4),
-        |ds| {
-            let mut b = good.clone();
-            for d in &ds {
-                apply(&mut b, d);
-            }
-            std::fs::write(&path, &b).unwrap();
-            read_is_located(&path).map_err(TestCaseError::fail)
-        },
-    );
+    common::check("mcap_damage", DAMAGE_CASES, vec(damage(), 1..4), |ds| {
+        let mut b = good.clone();
+        for d in &ds {
+            apply(&mut b, d);
+        }
+        std::fs::write(&path, &b).unwrap();
+        read_is_located(&path).map_err(TestCaseError::fail)
+    });
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -151,11 +148,15 @@ fn damaged_recordings_give_the_trace_or_an_error_naming_the_file() {
 fn arbitrary_payloads_decode_or_give_an_error_naming_the_topic() {
     let schema = ScalarSchema::new("/fuzz", "F", &[("a", "m"), ("b", "m"), ("c", "N")]).unwrap();
     // Raw bytes, and sequences of well-formed keys with arbitrary contents.
-    let key = prop::sample::select(vec![0x0au8, 0x08, 0x10, 0x11, 0x19, 0x21, 0x29, 0x12, 0xff, 0x80]);
+    let key = prop::sample::select(vec![
+        0x0au8, 0x08, 0x10, 0x11, 0x19, 0x21, 0x29, 0x12, 0xff, 0x80,
+    ]);
     let payload = prop_oneof![
         vec(any::<u8>(), 0..64),
-        vec((key, vec(any::<u8>(), 0..12)), 0..8)
-            .prop_map(|v| v.into_iter().flat_map(|(k, b)| std::iter::once(k).chain(b)).collect()),
+        vec((key, vec(any::<u8>(), 0..12)), 0..8).prop_map(|v| v
+            .into_iter()
+            .flat_map(|(k, b)| std::iter::once(k).chain(b))
+            .collect()),
     ];
     common::check("scalar_payload", PAYLOAD_CASES, payload, |bytes| {
         match schema.decode("/fuzz", &bytes) {
@@ -182,23 +183,28 @@ fn timestamps_decode_exactly_or_give_an_error() {
         any::<u64>(),
         (0u64..=18_446_744_073u64)
     ];
-    common::check("scalar_timestamp", TIME_CASES, (part.clone(), part), |(sec, nsec)| {
-        let mut ts = Vec::new();
-        ts.push(0x08);
-        varint(sec, &mut ts);
-        ts.push(0x10);
-        varint(nsec, &mut ts);
-        let mut msg = vec![0x0a];
-        varint(ts.len() as u64, &mut msg);
-        msg.extend(&ts);
-        let exact = sec as u128 * 1_000_000_000 + nsec as u128;
-        match schema.decode("/fuzz", &msg) {
-            Ok((t, _)) => prop_assert_eq!(t as u128, exact, "sec {} nsec {}", sec, nsec),
-            Err(e) => {
-                prop_assert!(exact > u64::MAX as u128, "in range but refused: {}", e);
-                one_line_naming(&e.to_string(), &["/fuzz"]).map_err(TestCaseError::fail)?;
+    common::check(
+        "scalar_timestamp",
+        TIME_CASES,
+        (part.clone(), part),
+        |(sec, nsec)| {
+            let mut ts = Vec::new();
+            ts.push(0x08);
+            varint(sec, &mut ts);
+            ts.push(0x10);
+            varint(nsec, &mut ts);
+            let mut msg = vec![0x0a];
+            varint(ts.len() as u64, &mut msg);
+            msg.extend(&ts);
+            let exact = sec as u128 * 1_000_000_000 + nsec as u128;
+            match schema.decode("/fuzz", &msg) {
+                Ok((t, _)) => prop_assert_eq!(t as u128, exact, "sec {} nsec {}", sec, nsec),
+                Err(e) => {
+                    prop_assert!(exact > u64::MAX as u128, "in range but refused: {}", e);
+                    one_line_naming(&e.to_string(), &["/fuzz"]).map_err(TestCaseError::fail)?;
+                }
             }
-        }
-        Ok(())
-    });
+            Ok(())
+        },
+    );
 }

@@ -42,9 +42,40 @@ fn arbitrary_text_gives_a_located_error_or_a_scenario() {
     // further into the parser.
     let ron_ish = vec(
         prop::sample::select(vec![
-            "(", ")", "[", "]", "{", "}", ",", ":", "\"", "'", "Some(", "None", "machine", "solver",
-            "name", "seed", "1", "-1", "1e400", "NaN", "inf", "0x10", "true", "\n", " ", "//",
-            "/*", "*/", "r#\"", "é", "\u{0}", "x0_policy", "Fixed", "PeakToPeak",
+            "(",
+            ")",
+            "[",
+            "]",
+            "{",
+            "}",
+            ",",
+            ":",
+            "\"",
+            "'",
+            "Some(",
+            "None",
+            "machine",
+            "solver",
+            "name",
+            "seed",
+            "1",
+            "-1",
+            "1e400",
+            "NaN",
+            "inf",
+            "0x10",
+            "true",
+            "\n",
+            " ",
+            "//",
+            "/*",
+            "*/",
+            "r#\"",
+            "é",
+            "\u{0}",
+            "x0_policy",
+            "Fixed",
+            "PeakToPeak",
         ]),
         0..60,
     )
@@ -53,7 +84,11 @@ fn arbitrary_text_gives_a_located_error_or_a_scenario() {
         "scenario_loader_text",
         TEXT_CASES,
         prop_oneof![any::<String>(), ron_ish],
-        |text| load_is_located(&text).map(drop).map_err(TestCaseError::fail),
+        |text| {
+            load_is_located(&text)
+                .map(drop)
+                .map_err(TestCaseError::fail)
+        },
     );
 }
 
@@ -62,7 +97,10 @@ fn deep_nesting_is_refused_without_overflowing_the_stack() {
     common::check(
         "scenario_loader_nesting",
         NESTING_CASES,
-        (prop::sample::select(vec!["(", "[", "{", "Some(", "machine: ("]), 1usize..20_000),
+        (
+            prop::sample::select(vec!["(", "[", "{", "Some(", "machine: ("]),
+            1usize..20_000,
+        ),
         |(open, depth)| {
             load_is_located(&open.repeat(depth))
                 .map(drop)
@@ -81,13 +119,49 @@ enum Mutation {
 
 fn mutation() -> impl Strategy<Value = Mutation> {
     let token = prop::sample::select(vec![
-        "(", ")", "[", "]", ",", ":", "\"", "Some(", "None", "-", "0", "1e309", "-1e309", "NaN",
-        "inf", "1e-320", "18446744073709551616", "4294967296", "-0", "true", "\n", "//", "é",
-        "x0_mm: 5,", "unknown_field: 1,", "Fixed(x0_mm: 1)", "PreviousPeriod", "count: 0,",
+        "(",
+        ")",
+        "[",
+        "]",
+        ",",
+        ":",
+        "\"",
+        "Some(",
+        "None",
+        "-",
+        "0",
+        "1e309",
+        "-1e309",
+        "NaN",
+        "inf",
+        "1e-320",
+        "18446744073709551616",
+        "4294967296",
+        "-0",
+        "true",
+        "\n",
+        "//",
+        "é",
+        "x0_mm: 5,",
+        "unknown_field: 1,",
+        "Fixed(x0_mm: 1)",
+        "PreviousPeriod",
+        "count: 0,",
     ]);
     let number = prop::sample::select(vec![
-        "0", "-1", "1e309", "NaN", "inf", "-inf", "1e-320", "4294967296", "1e18", "0.0", "-0.0",
-        "5e-324", "1.7976931348623157e308",
+        "0",
+        "-1",
+        "1e309",
+        "NaN",
+        "inf",
+        "-inf",
+        "1e-320",
+        "4294967296",
+        "1e18",
+        "0.0",
+        "-0.0",
+        "5e-324",
+        "1.7976931348623157e308",
     ]);
     prop_oneof![
         (any::<Index>(), 1usize..40).prop_map(|(i, n)| Mutation::Delete(i, n)),

@@ -18,7 +18,6 @@ const TEXT_CASES: u32 = 3000;
 /// Cases of real paths with arbitrary values (1–4 assignments each).
 const PATH_CASES: u32 = 3000;
 
-
 /// Apply `sets` to `s`; `Err` describes a panic-free failure that does not name its
 /// place.
 fn set_is_located(s: &Scenario, sets: &[String]) -> Result<(), String> {
@@ -45,9 +44,9 @@ fn set_is_located(s: &Scenario, sets: &[String]) -> Result<(), String> {
             }
             match &e {
                 ScenarioError::UnknownPath { path, missing, .. } => {
-                    let given = sets.iter().any(|a| {
-                        a.split_once('=').is_some_and(|(p, _)| p.trim() == path)
-                    });
+                    let given = sets
+                        .iter()
+                        .any(|a| a.split_once('=').is_some_and(|(p, _)| p.trim() == path));
                     if given && path.split('.').any(|p| p == missing) {
                         Ok(())
                     } else {
@@ -110,10 +109,29 @@ fn real_paths_with_arbitrary_values_give_a_located_error_or_a_change() {
         any::<i64>().prop_map(|x| x.to_string()),
         any::<u128>().prop_map(|x| x.to_string()),
         prop::sample::select(vec![
-            "", "None", "null", "true", "[]", "[1, 2", "{}", "{\"Fixed\": {}}",
-            "{\"Fixed\": {\"x0_mm\": 5}}", "{\"A\": 1, \"B\": 2}", "\"quoted\"", "PeakToPeak",
-            "GrunwaldLetnikov", "NotAVariant", "1e400", "-1e400", "NaN", "inf", "[1e400]",
-            "18446744073709551616", "-0", "0x10", "1_000",
+            "",
+            "None",
+            "null",
+            "true",
+            "[]",
+            "[1, 2",
+            "{}",
+            "{\"Fixed\": {}}",
+            "{\"Fixed\": {\"x0_mm\": 5}}",
+            "{\"A\": 1, \"B\": 2}",
+            "\"quoted\"",
+            "PeakToPeak",
+            "GrunwaldLetnikov",
+            "NotAVariant",
+            "1e400",
+            "-1e400",
+            "NaN",
+            "inf",
+            "[1e400]",
+            "18446744073709551616",
+            "-0",
+            "0x10",
+            "1_000",
         ])
         .prop_map(str::to_string),
     ];

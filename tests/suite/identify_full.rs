@@ -28,8 +28,10 @@ const THETA_DIGIT_DEG: f64 = 0.005;
 #[test]
 #[ignore]
 fn full_identification_of_the_world_file() {
-    let s = Scenario::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/panel_identify.ron"))
-        .expect("world");
+    let s = Scenario::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/panel_identify.ron"),
+    )
+    .expect("world");
     let panel = s.panel_chain.clone().expect("panel_chain");
     let cfg = s.identify.clone().expect("identify");
     let counts: Vec<usize> = PUBLISHED.iter().map(|p| p.0).collect();
@@ -69,7 +71,10 @@ fn full_identification_of_the_world_file() {
         assert_eq!(r.particles_lost, 0, "n {n}: lost");
         assert_eq!(r.particles_below_panel, 0, "n {n}: through the panel");
         let err = (r.fitted_stiffness_n_per_m - r.stiffness_n_per_m).abs();
-        assert!(err < 0.012 * r.stiffness_n_per_m, "n {n}: k_ez fit off by {err} N/m");
+        assert!(
+            err < 0.012 * r.stiffness_n_per_m,
+            "n {n}: k_ez fit off by {err} N/m"
+        );
     }
     for w in rows.windows(2) {
         assert!(
@@ -85,6 +90,12 @@ fn full_identification_of_the_world_file() {
         assert!(r.transfer.stiffness_n_per_m > rows[0].transfer.stiffness_n_per_m);
     }
     let th_tr: Vec<f64> = rows.iter().map(|r| r.transfer.loss_angle_deg).collect();
-    assert!(th_tr[4] > th_tr[3] && th_tr[3] > th_tr[1] && th_tr[1] > th_tr[0], "{th_tr:?}");
-    assert!(th_tr[2] < th_tr[0] && th_tr[2] < th_tr[1], "the dip at 400: {th_tr:?}");
+    assert!(
+        th_tr[4] > th_tr[3] && th_tr[3] > th_tr[1] && th_tr[1] > th_tr[0],
+        "{th_tr:?}"
+    );
+    assert!(
+        th_tr[2] < th_tr[0] && th_tr[2] < th_tr[1],
+        "the dip at 400: {th_tr:?}"
+    );
 }

@@ -9,7 +9,6 @@ use crate::common;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
-
 fn world(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("worlds")

@@ -80,7 +80,12 @@ fn frames_and_deck_change_momentum_by_the_external_impulse_only() {
         clamps.iter().zip(&laws).zip(&applied).enumerate()
     {
         let rel = |f: f64, t: f64| (f - t).abs() / t.abs();
-        let e = [rel(*fa, *ta), rel(-fb, *tb_law), rel(*fa, *pa), rel(-fb, *pb)];
+        let e = [
+            rel(*fa, *ta),
+            rel(-fb, *tb_law),
+            rel(*fa, *pa),
+            rel(-fb, *pb),
+        ];
         for (w, x) in worst.iter_mut().zip(e) {
             *w = w.max(x);
         }

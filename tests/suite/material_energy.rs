@@ -99,7 +99,9 @@ fn model_of(family: usize, m: [f64; 3], a: [f64; 3], lock: f64) -> Box<dyn Hyper
             c10_pa: m[0] * MPA,
             c01_pa: m[1] * MPA,
         }),
-        2 => Box::new(Yeoh { c_pa: m.map(|x| x * MPA) }),
+        2 => Box::new(Yeoh {
+            c_pa: m.map(|x| x * MPA),
+        }),
         3..=5 => Box::new(Ogden::new(
             (0..family - 2)
                 .map(|i| OgdenTerm {

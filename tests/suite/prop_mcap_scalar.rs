@@ -71,15 +71,13 @@ fn a_recording_reads_back_bit_for_bit() {
     common::check(
         "mcap_scalar_file",
         FILE_CASES,
-        (1usize..6)
-            .prop_flat_map(|channels| {
-                (
-                    Just(channels),
-                    vec(vec(any_bits(), channels), 1..40),
-                    vec(0u64..5_000_000_000, 1..40),
-                )
-            })
-            .prop_map(|(c, rows, dts)| (c, rows, dts)),
+        (1usize..6).prop_flat_map(|channels| {
+            (
+                Just(channels),
+                vec(vec(any_bits(), channels), 1..40),
+                vec(0u64..5_000_000_000, 1..40),
+            )
+        }),
         |(channels, rows, steps_ns)| {
             let fields = names(channels);
             let pairs: Vec<(&str, &str)> = fields
@@ -99,7 +97,10 @@ fn a_recording_reads_back_bit_for_bit() {
             let back = read_trace_mcap(&path).unwrap();
             prop_assert_eq!(back.len(), trace.len());
             for (a, b) in trace.time_s.iter().zip(&back.time_s) {
-                prop_assert_eq!(flipflow::record::sim_time_ns(*a), flipflow::record::sim_time_ns(*b));
+                prop_assert_eq!(
+                    flipflow::record::sim_time_ns(*a),
+                    flipflow::record::sim_time_ns(*b)
+                );
             }
             for (a, b) in trace.channels.iter().zip(&back.channels) {
                 prop_assert_eq!(&a.name, &b.name);

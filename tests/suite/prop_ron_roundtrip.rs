@@ -121,7 +121,10 @@ pub fn value_for(path: &str, current: &Value, d: &Draw) -> Option<String> {
             }
         }
         Value::Array(a) if a.iter().all(Value::is_number) => {
-            let len = if path.ends_with("_poly") || path.ends_with("_poly_n") || path.ends_with("_poly_mm") {
+            let len = if path.ends_with("_poly")
+                || path.ends_with("_poly_n")
+                || path.ends_with("_poly_mm")
+            {
                 1 + d.int as usize % 6
             } else {
                 a.len()
@@ -132,9 +135,10 @@ pub fn value_for(path: &str, current: &Value, d: &Draw) -> Option<String> {
         Value::String(_) if path == "analysis.amplitude" => {
             d.pick.get(&["ZeroToPeak", "PeakToPeak"]).to_string()
         }
-        Value::String(_) if path.ends_with("viscous.method") => {
-            d.pick.get(&["GrunwaldLetnikov", "SumOfExponentials"]).to_string()
-        }
+        Value::String(_) if path.ends_with("viscous.method") => d
+            .pick
+            .get(&["GrunwaldLetnikov", "SumOfExponentials"])
+            .to_string(),
         // An externally tagged variant with data as a whole (the x0 policy).
         Value::Object(_) if path.ends_with("x0_policy") => {
             let x = d.float.abs();
@@ -201,7 +205,11 @@ fn to_ron_then_parse_gives_the_same_scenario() {
             let text = s.to_ron();
             let back = Scenario::from_ron_str(&text, "<to_ron>")
                 .map_err(|e| TestCaseError::fail(format!("{e}\n{text}")))?;
-            prop_assert!(same_ron(&s, &back), "RON text changed:\n{text}\n{}", back.to_ron());
+            prop_assert!(
+                same_ron(&s, &back),
+                "RON text changed:\n{text}\n{}",
+                back.to_ron()
+            );
             if !has_nan(&s) {
                 prop_assert_eq!(&back, &s);
             } else {
@@ -220,8 +228,14 @@ fn to_ron_then_parse_gives_the_same_scenario() {
 fn every_variant_of_every_enum_round_trips() {
     // The enum values a --set line can give, each written and read back.
     let base = Scenario::default();
-    for amp in [AmplitudeConvention::ZeroToPeak, AmplitudeConvention::PeakToPeak] {
-        for method in [FractionalMethod::GrunwaldLetnikov, FractionalMethod::SumOfExponentials] {
+    for amp in [
+        AmplitudeConvention::ZeroToPeak,
+        AmplitudeConvention::PeakToPeak,
+    ] {
+        for method in [
+            FractionalMethod::GrunwaldLetnikov,
+            FractionalMethod::SumOfExponentials,
+        ] {
             for x0 in [
                 X0Policy::Fixed { x0_mm: 9.58 },
                 X0Policy::PreviousPeriod {

@@ -10,7 +10,6 @@ use std::process::{Command, Output};
 
 const FRAMES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/frames.ron");
 
-
 fn flipflow(args: &[&str], extra: &[&Path]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_flipflow"))
         .args(args)

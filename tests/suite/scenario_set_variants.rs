@@ -37,7 +37,11 @@ fn unit_variants_by_name_reach_the_scenario_and_the_run() {
     assert_eq!(b.steady.x2.steady_mean, 2.0 * a.steady.x2.steady_mean);
     assert_eq!(b.trace.channel("x2_m"), a.trace.channel("x2_m"));
 
-    let gl = set(&base, &["machine.shear_springs.viscous.method=GrunwaldLetnikov"]).unwrap();
+    let gl = set(
+        &base,
+        &["machine.shear_springs.viscous.method=GrunwaldLetnikov"],
+    )
+    .unwrap();
     assert_eq!(
         gl.machine.shear_springs.viscous.method,
         FractionalMethod::GrunwaldLetnikov
@@ -54,7 +58,10 @@ fn unit_variants_by_name_reach_the_scenario_and_the_run() {
         fa.channel("rss_viscous_force_n").unwrap(),
         fb.channel("rss_viscous_force_n").unwrap(),
     );
-    assert!(va.iter().zip(vb).any(|(x, y)| x != y), "the method reaches the spring");
+    assert!(
+        va.iter().zip(vb).any(|(x, y)| x != y),
+        "the method reaches the spring"
+    );
 }
 
 #[test]
@@ -73,7 +80,12 @@ fn variants_with_data_switch_and_their_fields_are_reachable() {
     let mut short = fixed.clone();
     short.solver.duration_s = 0.5;
     let x0 = simulate(&short).unwrap().trace;
-    assert!(x0.channel("rss_x0_m").unwrap().iter().all(|x| *x == 9.58e-3));
+    assert!(
+        x0.channel("rss_x0_m")
+            .unwrap()
+            .iter()
+            .all(|x| *x == 9.58e-3)
+    );
     // A field of the variant in use, through the variant.
     let moved = set(&fixed, &["machine.shear_springs.x0_policy.x0_mm=5"]).unwrap();
     assert_eq!(
@@ -91,7 +103,13 @@ fn variants_with_data_switch_and_their_fields_are_reachable() {
 fn a_wrong_variant_name_is_a_located_error() {
     let base = baseline();
     let e = set(&base, &["analysis.amplitude=PeakToPeek"]).unwrap_err();
-    for part in [ORIGIN, "--set analysis.amplitude=PeakToPeek", "PeakToPeek", "ZeroToPeak", "PeakToPeak"] {
+    for part in [
+        ORIGIN,
+        "--set analysis.amplitude=PeakToPeek",
+        "PeakToPeek",
+        "ZeroToPeak",
+        "PeakToPeak",
+    ] {
         assert!(e.contains(part), "`{part}` missing from: {e}");
     }
     assert!(!e.contains('\n'), "one line: {e}");

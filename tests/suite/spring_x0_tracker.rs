@@ -64,10 +64,15 @@ fn check(steps_per_period: f64) {
             expected_m,
             "step {i} (period {period_of_step}): x0 held within the period"
         );
-        let k_e = polynomial::stiffness_n_per_m(&cfg.elastic_poly, expected_m) * cfg.stiffness_scale;
+        let k_e =
+            polynomial::stiffness_n_per_m(&cfg.elastic_poly, expected_m) * cfg.stiffness_scale;
         assert_eq!(spring.elastic_stiffness_n_per_m(), k_e, "step {i}: k_e(x0)");
     }
-    assert_eq!(period_of_step, amplitudes_mm.len(), "every boundary was reached");
+    assert_eq!(
+        period_of_step,
+        amplitudes_mm.len(),
+        "every boundary was reached"
+    );
 }
 
 #[test]

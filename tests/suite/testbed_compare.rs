@@ -13,7 +13,8 @@ use flipflow::scenario::Scenario;
 /// 50 rad/s: x1 +0.0224 % −0.0045°, x2 +0.0195 % +0.0037°;
 /// 70 rad/s: x1 −0.2434 % −0.0705°, x2 −0.1912 % −0.0886°;
 /// 90 rad/s: x1 +0.0262 % −0.0073°, x2 +0.0258 % −0.0111°.
-const TOLERANCES: [(f64, f64, f64); 3] = [(50.0, 0.05, 0.01), (70.0, 0.5, 0.18), (90.0, 0.06, 0.025)];
+const TOLERANCES: [(f64, f64, f64); 3] =
+    [(50.0, 0.05, 0.01), (70.0, 0.5, 0.18), (90.0, 0.06, 0.025)];
 
 fn frames_at(omega: f64) -> Scenario {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/frames.ron");

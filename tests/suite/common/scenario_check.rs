@@ -68,7 +68,9 @@ pub fn load_is_located(text: &str) -> Result<Outcome, String> {
                 return Err(format!("badly located ({lines} lines): {msg}"));
             }
             if !msg.starts_with(&format!("{ORIGIN}:{line}:{column}: ")) || msg.contains('\n') {
-                return Err(format!("message not `file:line:column: …` on one line: {msg:?}"));
+                return Err(format!(
+                    "message not `file:line:column: …` on one line: {msg:?}"
+                ));
             }
             return Ok(Outcome::Syntax);
         }
@@ -93,9 +95,10 @@ pub fn load_is_located(text: &str) -> Result<Outcome, String> {
                 {
                     Ok(Outcome::Invalid)
                 }
-                _ => Err(format!("validation error without an existing field: {msg:?}")),
+                _ => Err(format!(
+                    "validation error without an existing field: {msg:?}"
+                )),
             }
         }
     }
 }
-
