@@ -7,6 +7,7 @@
 use crate::common;
 
 use flipflow::analysis::cycles::harmonic;
+use flipflow::engine::RunOptions;
 use flipflow::lumped::simulate;
 use flipflow::reference::Harmonic;
 use flipflow::scenario::{Scenario, X0Policy};
@@ -40,7 +41,7 @@ fn errors(steps_per_period: u32) -> [f64; 2] {
     let k_e = polynomial::stiffness_n_per_m(&m.shear_springs.elastic_poly, X0_MM * 1e-3);
     let exact = common::linear_two_dof(&s, k_e)
         .phasors(m.exciter.force_amplitude_n(), m.exciter.omega_rad_s);
-    let tr = simulate(&s).unwrap().trace;
+    let tr = simulate(&s, RunOptions::default()).unwrap().trace;
     let n = 20 * steps_per_period as usize;
     let i0 = tr.len() - 1 - n;
     let w = m.exciter.omega_rad_s;

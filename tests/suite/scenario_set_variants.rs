@@ -5,6 +5,7 @@
 //! the lumped run does with it; a wrong variant name, or a field of the variant not in
 //! use, is a one-line error naming the file, the assignment and the accepted names.
 
+use flipflow::engine::RunOptions;
 use flipflow::lumped::simulate;
 use flipflow::scenario::{AmplitudeConvention, FractionalMethod, Scenario, X0Policy};
 
@@ -33,7 +34,10 @@ fn unit_variants_by_name_reach_the_scenario_and_the_run() {
         "and back"
     );
     // The same motion read peak-to-peak: exactly twice the zero-to-peak amplitude.
-    let (a, b) = (simulate(&base).unwrap(), simulate(&p2p).unwrap());
+    let (a, b) = (
+        simulate(&base, RunOptions::default()).unwrap(),
+        simulate(&p2p, RunOptions::default()).unwrap(),
+    );
     assert_eq!(b.steady.x2.steady_mean, 2.0 * a.steady.x2.steady_mean);
     assert_eq!(b.trace.channel("x2_m"), a.trace.channel("x2_m"));
 
@@ -51,7 +55,7 @@ fn unit_variants_by_name_reach_the_scenario_and_the_run() {
         let mut s = s.clone();
         s.solver.duration_s = 0.5;
         s.analysis.min_steady_cycles = 1;
-        simulate(&s).unwrap().trace
+        simulate(&s, RunOptions::default()).unwrap().trace
     };
     let (fa, fb) = (short(&base), short(&gl));
     let (va, vb) = (
@@ -79,7 +83,7 @@ fn variants_with_data_switch_and_their_fields_are_reachable() {
     // The run holds x0 at the fixed value.
     let mut short = fixed.clone();
     short.solver.duration_s = 0.5;
-    let x0 = simulate(&short).unwrap().trace;
+    let x0 = simulate(&short, RunOptions::default()).unwrap().trace;
     assert!(
         x0.channel("rss_x0_m")
             .unwrap()
