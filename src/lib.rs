@@ -25,6 +25,7 @@ pub mod output;
 pub mod panel;
 pub mod plot;
 pub mod record;
+pub mod reference;
 pub mod scenario;
 pub mod special;
 pub mod spring;

@@ -1,7 +1,8 @@
 //! Contract: the lumped commands write what they promise, `show` round-trips, and
 //! `--set`/`--vary` reach the scenario.
 
-use std::path::PathBuf;
+use crate::common;
+
 use std::process::Command;
 
 fn flipflow(args: &[&str]) -> (bool, String, String) {
@@ -15,12 +16,6 @@ fn flipflow(args: &[&str]) -> (bool, String, String) {
         String::from_utf8_lossy(&o.stdout).into_owned(),
         String::from_utf8_lossy(&o.stderr).into_owned(),
     )
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("flipflow-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
 }
 
 #[test]
@@ -46,7 +41,7 @@ fn show_round_trips_with_overrides() {
 
 #[test]
 fn lumped_writes_trace_and_plots() {
-    let dir = scratch("lumped");
+    let dir = common::scratch("cli", "lumped");
     let (ok, out, err) = flipflow(&[
         "lumped",
         "worlds/baseline.ron",
@@ -94,7 +89,7 @@ fn lumped_writes_trace_and_plots() {
 
 #[test]
 fn sweep_vary_gives_one_curve_per_value() {
-    let dir = scratch("sweep");
+    let dir = common::scratch("cli", "sweep");
     let (ok, out, err) = flipflow(&[
         "sweep",
         "worlds/baseline.ron",
@@ -128,7 +123,7 @@ fn sweep_vary_gives_one_curve_per_value() {
 
 #[test]
 fn sweep_rejects_a_bad_range_before_running() {
-    let dir = scratch("badsweep");
+    let dir = common::scratch("cli", "badsweep").join("out");
     let (ok, _, err) = flipflow(&[
         "sweep",
         "worlds/baseline.ron",
@@ -144,7 +139,7 @@ fn sweep_rejects_a_bad_range_before_running() {
 
 #[test]
 fn sweep_shards_partition_the_points() {
-    let dir = scratch("shards");
+    let dir = common::scratch("cli", "shards");
     let d = dir.to_str().unwrap();
     let mut rows = Vec::new();
     for shard in ["0/2", "1/2"] {
