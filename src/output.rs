@@ -235,7 +235,10 @@ mod tests {
     }
 
     fn scratch(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("flipflow-output-csv-{}", std::process::id()));
+        // One folder per test: the tests run in parallel and look for leftover
+        // temporary files in their folder.
+        let dir =
+            std::env::temp_dir().join(format!("flipflow-output-csv-{}-{name}", std::process::id()));
         fs::create_dir_all(&dir).unwrap();
         dir.join(name)
     }

@@ -8,7 +8,7 @@ use crate::common;
 use crate::common::scenario_check::{ORIGIN, field_exists};
 use crate::prop_ron_roundtrip::{leaves, worlds};
 
-use flipflow::scenario::{Scenario, ScenarioError};
+use flipflow::scenario::{InputError, Scenario, ScenarioError};
 use proptest::collection::vec;
 use proptest::prelude::*;
 use proptest::sample::Index;
@@ -43,7 +43,7 @@ fn set_is_located(s: &Scenario, sets: &[String]) -> Result<(), String> {
                 return Err(format!("not one line naming the file and --set: {msg:?}"));
             }
             match &e {
-                ScenarioError::UnknownPath { path, missing, .. } => {
+                ScenarioError::Input(InputError::UnknownPath { path, missing, .. }) => {
                     let given = sets
                         .iter()
                         .any(|a| a.split_once('=').is_some_and(|(p, _)| p.trim() == path));
@@ -53,7 +53,7 @@ fn set_is_located(s: &Scenario, sets: &[String]) -> Result<(), String> {
                         Err(format!("unknown path not one of the assignments: {msg:?}"))
                     }
                 }
-                ScenarioError::Override { assignment, .. } => {
+                ScenarioError::Input(InputError::Override { assignment, .. }) => {
                     if sets.iter().any(|a| assignment.contains(a.as_str())) {
                         Ok(())
                     } else {

@@ -37,7 +37,8 @@ fn trial_tangent_is_the_derivative_of_the_trial_force() {
             if fixed {
                 cfg.x0_policy = X0Policy::Fixed { x0_mm: 9.58 };
             }
-            let mut spring = ShearSpring::new(&cfg, dt, period).unwrap();
+            let mut spring =
+                ShearSpring::new(&flipflow::engine::spring_params(&cfg), dt, period).unwrap();
             let mut x = 0.0;
             for i in 1..=steps {
                 x = amplitude * (omega * i as f64 * dt + phase).sin();

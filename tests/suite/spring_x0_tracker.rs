@@ -25,7 +25,7 @@ fn check(steps_per_period: f64) {
         },
         ..Default::default()
     };
-    let mut spring = ShearSpring::new(&cfg, dt, period).unwrap();
+    let mut spring = ShearSpring::new(&flipflow::engine::spring_params(&cfg), dt, period).unwrap();
     // Amplitudes per period, mm: in range, above the clamp, below it, in range again.
     let amplitudes_mm = [3.0, 7.0, 12.0, 30.0, 0.8, 9.58, 5.0];
     let offset_m = 2e-3;

@@ -3,7 +3,7 @@
 //! file by path): parse and validate a text as `Scenario::load_with` does, and say
 //! whether the outcome names its place. Uses only `flipflow` and `serde_json`.
 
-use flipflow::scenario::{Scenario, ScenarioError};
+use flipflow::scenario::{InputError, Scenario, ScenarioError};
 use serde_json::Value;
 
 /// The origin the checked texts are given in errors.
@@ -57,9 +57,9 @@ pub fn load_is_located(text: &str) -> Result<Outcome, String> {
         Ok(s) => s,
         Err(e) => {
             let msg = e.to_string();
-            let ScenarioError::Syntax {
+            let ScenarioError::Input(InputError::Syntax {
                 file, line, column, ..
-            } = &e
+            }) = &e
             else {
                 return Err(format!("parse error of another kind: {msg}"));
             };
