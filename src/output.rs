@@ -268,7 +268,7 @@ mod tests {
                 note: Some(2.5),
             },
         ];
-        write_csv(&path, &rows).unwrap();
+        write_csv(&path, rows).unwrap();
         let text = fs::read_to_string(&path).unwrap();
         let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines[0], "label,value_m,count,note");

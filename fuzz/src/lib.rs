@@ -10,10 +10,10 @@ pub mod scenario_check;
 /// failure libFuzzer records — if the loader panics or its error does not name its
 /// place.
 pub fn scenario_loader(data: &[u8]) {
-    if let Ok(text) = std::str::from_utf8(data) {
-        if let Err(e) = scenario_check::load_is_located(text) {
-            panic!("{e}");
-        }
+    if let Ok(text) = std::str::from_utf8(data)
+        && let Err(e) = scenario_check::load_is_located(text)
+    {
+        panic!("{e}");
     }
 }
 
