@@ -497,7 +497,8 @@ pub fn lumped_run(s: &Scenario, duration_s: f64, detail: Detail, files: bool) ->
         .saturating_add(history)
         .saturating_add(charts);
     if files {
-        e.output_bytes = rows
+        let every = s.solver.output_decimation(s.machine.exciter.omega_rad_s);
+        e.output_bytes = (crate::trace::Trace::decimated_len(rows as usize, every) as u64)
             .saturating_mul(channels + 1)
             .saturating_mul(CSV_VALUE_BYTES + RECORDED_FIELD_BYTES);
     }

@@ -4,6 +4,14 @@
 //! final name and renamed into place only when complete. If the writer is dropped
 //! without [`AtomicFile::commit`] (an error, a panic), the temporary file is removed.
 //!
+//! The guarantee is against flipflow's own failures (an error, a panic, a signal,
+//! SIGKILL): a reader sees the old file, no file, or the whole new one. Files are not
+//! `fsync`ed before the rename: on this project's machines the four syncs of one
+//! `flipflow lumped` run cost more than three times its simulation, so after an
+//! operating-system crash or a power loss a file written in the last seconds may be
+//! empty or missing (never a mix of old and new). Copy results that must survive that
+//! with a tool that syncs.
+//!
 //! CSV files are written through the `csv` crate ([`csv_writer`], [`write_csv`]): rows
 //! are serde records (a struct per row gives the header from its field names), fields
 //! are quoted where they need it, and floats are written in their shortest form that
@@ -91,12 +99,11 @@ impl AtomicFile {
         self.writer.as_mut().expect("writer present until commit")
     }
 
-    /// Flush, sync and rename into place.
+    /// Flush and rename into place (no `fsync`: see the module docs).
     pub fn commit(mut self) -> io::Result<()> {
         let mut w = self.writer.take().expect("commit once");
         w.flush()?;
         let file = w.into_inner().map_err(|e| e.into_error())?;
-        file.sync_all()?;
         drop(file);
         fs::rename(&self.tmp, &self.dest)
     }

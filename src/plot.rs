@@ -74,6 +74,9 @@ pub struct Chart {
     pub y_label: String,
     /// The curves.
     pub series: Vec<Series>,
+    /// Pad the x range by 5 % each side, as the y range always is (for charts whose x
+    /// is not time, e.g. phase portraits, so a closed curve is not clipped at its ends).
+    pub pad_x: bool,
 }
 
 impl Chart {
@@ -88,8 +91,16 @@ impl Chart {
             x_label: x_label.into(),
             y_label: y_label.into(),
             series: Vec::new(),
+            pad_x: false,
         }
     }
+
+    /// This chart with its x range padded like its y range (builder style).
+    pub fn with_padded_x(mut self) -> Self {
+        self.pad_x = true;
+        self
+    }
+
     /// Add a series (builder style).
     pub fn with(mut self, s: Series) -> Self {
         self.series.push(s);
@@ -148,7 +159,7 @@ fn bounds(chart: &Chart) -> ((f64, f64), (f64, f64)) {
         let span = if span > 0.0 { span } else { r.0.abs().max(1.0) };
         (r.0 - frac * span, r.1 + frac * span)
     };
-    (pad(xr, 0.0), pad(yr, 0.05))
+    (pad(xr, if chart.pad_x { 0.05 } else { 0.0 }), pad(yr, 0.05))
 }
 
 fn draw<DB: DrawingBackend>(
@@ -192,9 +203,15 @@ where
             SeriesKind::Points => pts,
         };
         let anno = match s.kind {
-            SeriesKind::Line => ctx
-                .draw_series(LineSeries::new(pts, color.stroke_width(2)))
-                .map_err(|e| e.to_string())?,
+            SeriesKind::Line => {
+                // plotters fills a 2 px line as polygons, which leave gaps along
+                // near-vertical runs (the sides of a phase portrait); the 1 px line
+                // drawn over it closes them.
+                ctx.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
+                    .map_err(|e| e.to_string())?;
+                ctx.draw_series(LineSeries::new(pts, color.stroke_width(1)))
+                    .map_err(|e| e.to_string())?
+            }
             SeriesKind::Points => ctx
                 .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, color.filled())))
                 .map_err(|e| e.to_string())?,

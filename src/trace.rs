@@ -82,20 +82,38 @@ impl Trace {
             .map(|c| c.values.as_slice())
     }
 
-    /// A copy holding every `k`-th sample (k ≥ 1), for display-rate outputs.
+    /// A copy holding every `k`-th sample (k ≥ 1) and the last one, for outputs written
+    /// at a lower rate than the run's steps: the copy starts and ends where the trace does.
     pub fn decimated(&self, k: usize) -> Trace {
         let k = k.max(1);
+        let n = self.time_s.len();
+        let pick = |v: &[f64]| -> Vec<f64> {
+            let mut out: Vec<f64> = v.iter().step_by(k).copied().collect();
+            if n > 0 && (n - 1) % k != 0 {
+                out.push(v[n - 1]);
+            }
+            out
+        };
         Trace {
-            time_s: self.time_s.iter().step_by(k).copied().collect(),
+            time_s: pick(&self.time_s),
             channels: self
                 .channels
                 .iter()
                 .map(|c| Channel {
                     name: c.name.clone(),
                     unit: c.unit.clone(),
-                    values: c.values.iter().step_by(k).copied().collect(),
+                    values: pick(&c.values),
                 })
                 .collect(),
+        }
+    }
+
+    /// How many samples [`Trace::decimated`] keeps of `n` with every `k`-th.
+    pub fn decimated_len(n: usize, k: usize) -> usize {
+        let k = k.max(1);
+        match n {
+            0 => 0,
+            n => (n - 1) / k + 1 + usize::from((n - 1) % k != 0),
         }
     }
 
@@ -235,5 +253,26 @@ mod tests {
         let e = Trace::read_csv(&path).unwrap_err();
         assert_eq!(e.line, 3, "{e}");
         assert!(e.to_string().contains("bad.csv:3"), "{e}");
+    }
+
+    #[test]
+    fn a_decimated_trace_keeps_every_kth_sample_and_the_last() {
+        for n in [0usize, 1, 2, 7, 8, 9, 17] {
+            let mut trace = Trace::new(&[("x_m", "m")]);
+            for i in 0..n {
+                trace.push(i as f64, &[10.0 * i as f64]);
+            }
+            for k in [1usize, 2, 3, 8, 20] {
+                let d = trace.decimated(k);
+                assert_eq!(d.len(), Trace::decimated_len(n, k), "n {n} k {k}");
+                let mut want: Vec<f64> = (0..n).step_by(k).map(|i| i as f64).collect();
+                if n > 0 && want.last() != Some(&((n - 1) as f64)) {
+                    want.push((n - 1) as f64);
+                }
+                assert_eq!(d.time_s, want, "n {n} k {k}");
+                let x: Vec<f64> = want.iter().map(|t| 10.0 * t).collect();
+                assert_eq!(d.channel("x_m").unwrap(), x.as_slice());
+            }
+        }
     }
 }

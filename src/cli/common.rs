@@ -45,8 +45,10 @@ pub fn print_json<T: serde::Serialize>(value: &T) -> anyhow::Result<()> {
 pub type Curve = Vec<(f64, f64)>;
 
 /// The steady part of a lumped run's x2 phase portrait, (x2 in mm, ẋ2 in m/s), and its
-/// Poincaré section (one point per excitation period).
-pub fn steady_phase_portrait(run: &crate::lumped::LumpedRun) -> (Curve, Curve) {
+/// Poincaré section (one point per excitation period). The trajectory takes every
+/// `every`-th step from the window's start (and the last); the section is the
+/// analysis's own samples.
+pub fn steady_phase_portrait(run: &crate::lumped::LumpedRun, every: usize) -> (Curve, Curve) {
     let x2 = run.trace.channel(channels::X2).expect("x2 channel");
     let v2 = run.trace.channel(channels::V2).expect("v2 channel");
     let start = run
@@ -56,7 +58,11 @@ pub fn steady_phase_portrait(run: &crate::lumped::LumpedRun) -> (Curve, Curve) {
         .position(|&t| t >= run.steady.window.start_s)
         .unwrap_or(0);
     let point = |i: usize| (x2[i] * 1e3, v2[i]);
-    let phase: Vec<(f64, f64)> = (start..x2.len()).map(point).collect();
+    let every = every.max(1);
+    let mut phase: Vec<(f64, f64)> = (start..x2.len()).step_by(every).map(point).collect();
+    if x2.len() > start && (x2.len() - 1 - start) % every != 0 {
+        phase.push(point(x2.len() - 1));
+    }
     // The section the motion class was judged on (analysis::steady).
     let poincare = run
         .steady

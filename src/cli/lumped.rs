@@ -41,6 +41,10 @@ pub struct LumpedArgs {
     /// Run even beyond the step and CPU-time limits (not the memory and disk ones).
     #[arg(long)]
     force: bool,
+    /// Write every step to the trace files and plots, not the scenario's
+    /// `solver.output_samples_per_period` (default 64 per period).
+    #[arg(long)]
+    every_step: bool,
     /// Also print the wall time of the simulation and of writing the files (the JSON
     /// summary always has them: `simulation_s`, `outputs_s`).
     #[arg(long)]
@@ -72,6 +76,11 @@ struct Summary<'a> {
     poincare_points: usize,
     complexity: usize,
     files: Vec<String>,
+    /// Steps between two samples of the trace files (1: every step); the last step is
+    /// always written.
+    file_every_steps: usize,
+    /// Samples in the trace files.
+    file_samples: usize,
     /// Wall time of the simulation (with its steady-state analysis), s.
     simulation_s: f64,
     /// Wall time of writing the files, s (0 with `--no-files`).
@@ -80,7 +89,12 @@ struct Summary<'a> {
 
 /// Run the command.
 pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
-    let s = args.scenario.load()?;
+    let mut s = args.scenario.load()?;
+    if args.every_step {
+        let period_steps = std::f64::consts::TAU / s.machine.exciter.omega_rad_s / s.dt_s();
+        s.solver.output_samples_per_period = period_steps.ceil().min(u32::MAX as f64) as u32;
+    }
+    let every = s.solver.output_decimation(s.machine.exciter.omega_rad_s);
     let dir = out_dir(&args.out, &s);
     let estimate = crate::budget::lumped_run(&s, s.solver.duration_s, Detail::Full, !args.no_files);
     check_budget(
@@ -107,7 +121,7 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
     let started = Instant::now();
     let mut files = Vec::new();
     if !args.no_files {
-        files = write_outputs(&s, &run, &dir)?;
+        files = write_outputs(&s, &run, every, &dir)?;
     }
     let outputs_s = started.elapsed().as_secs_f64();
     let st = &run.steady;
@@ -133,6 +147,8 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
         poincare_points: st.motion.poincare_points,
         complexity: st.motion.complexity,
         files,
+        file_every_steps: every,
+        file_samples: crate::trace::Trace::decimated_len(run.trace.len(), every),
         simulation_s,
         outputs_s,
     };
@@ -142,7 +158,7 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
         return ending::conclude(&run.end, &what, simulated_s);
     }
     println!(
-        "{}: ω = {} rad/s, F0 = {:.1} N, dt = {:.3e} s, {} s simulated{}",
+        "{}: ω = {} rad/s, F0 = {:.1} N, dt = {:.3e} s, {:.3} s simulated{}",
         s.origin(),
         summary.omega_rad_s,
         summary.f0_n,
@@ -183,6 +199,13 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
     for f in &summary.files {
         println!("wrote {f}");
     }
+    if !summary.files.is_empty() && every > 1 {
+        println!(
+            "  (trace files: every {every}th step, {} samples; --every-step writes all {})",
+            summary.file_samples,
+            run.trace.len()
+        );
+    }
     if args.timing {
         println!(
             "time: simulation {:.1} ms, outputs {:.1} ms",
@@ -194,15 +217,23 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
 }
 
 /// Trace CSV and MCAP (topic `/trace`, one field per channel), time response and phase
-/// portrait PNGs. The four files are independent, so they are written on parallel
-/// threads (each through its own temporary file); the first error is returned.
-fn write_outputs(s: &Scenario, run: &LumpedRun, dir: &Path) -> anyhow::Result<Vec<String>> {
+/// portrait PNGs, from every `every`-th step and the last (the Poincaré section is
+/// the analysis's own, from every step). The four files are independent, so they are
+/// written on parallel threads (each through its own temporary file); the first error
+/// is returned.
+fn write_outputs(
+    s: &Scenario,
+    run: &LumpedRun,
+    every: usize,
+    dir: &Path,
+) -> anyhow::Result<Vec<String>> {
+    let trace = run.trace.decimated(every);
     let csv = dir.join("lumped.csv");
     let mcap = dir.join("lumped.mcap");
     let response = dir.join("time_response.png");
     let phase = dir.join("phase_x2.png");
     let write_csv = || {
-        run.trace
+        trace
             .write_csv(&csv)
             .with_context(|| format!("writing {}", csv.display()))
     };
@@ -214,14 +245,14 @@ fn write_outputs(s: &Scenario, run: &LumpedRun, dir: &Path) -> anyhow::Result<Ve
             RUN_END_RECORD_NAME,
             ending::run_end_metadata(&run.end, steps, simulated_s),
         );
-        write_trace_mcap_with_end(&run.trace, &mcap, &meta, Some(end))
+        write_trace_mcap_with_end(&trace, &mcap, &meta, Some(end))
             .map(|_| ())
             .with_context(|| format!("writing {}", mcap.display()))
     };
     let write_response = || -> anyhow::Result<()> {
-        let t = &run.trace.time_s;
+        let t = &trace.time_s;
         let mm = |name: &str| -> Vec<(f64, f64)> {
-            let c = run.trace.channel(name).expect("channel");
+            let c = trace.channel(name).expect("channel");
             t.iter().zip(c).map(|(t, x)| (*t, x * 1e3)).collect()
         };
         save_png_grid(
@@ -242,7 +273,7 @@ fn write_outputs(s: &Scenario, run: &LumpedRun, dir: &Path) -> anyhow::Result<Ve
         .with_context(|| format!("writing {}", response.display()))
     };
     let write_phase = || -> anyhow::Result<()> {
-        let (points, poincare) = super::common::steady_phase_portrait(run);
+        let (points, poincare) = super::common::steady_phase_portrait(run, every);
         save_png(
             &Chart::new(
                 format!(
@@ -252,6 +283,7 @@ fn write_outputs(s: &Scenario, run: &LumpedRun, dir: &Path) -> anyhow::Result<Ve
                 "x2 (mm)",
                 "dx2/dt (m/s)",
             )
+            .with_padded_x()
             .with(Series::line("trajectory", points))
             .with(Series::points("Poincaré section", poincare)),
             &phase,

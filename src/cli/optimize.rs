@@ -388,13 +388,17 @@ fn write_outputs(
             crate::engine::RunOptions::motion(),
         )?
         .completed()?;
-        let (phase, poincare) = super::common::steady_phase_portrait(&run);
+        let (phase, poincare) = super::common::steady_phase_portrait(
+            &run,
+            s.solver.output_decimation(s.machine.exciter.omega_rad_s),
+        );
         portraits.push(
             Chart::new(
                 format!("{}: N = {}, {}", point_label(i), p.complexity, p.class),
                 "x2 (mm)",
                 "dx2/dt (m/s)",
             )
+            .with_padded_x()
             .with(Series::line("", phase))
             .with(Series::points("Poincaré", poincare)),
         );

@@ -296,7 +296,8 @@ impl McapRecorder {
         r.map_err(|e| self.mcap(e))
     }
 
-    /// Write the summary and footer, sync, and rename the file into place.
+    /// Write the summary and footer and rename the file into place (no `fsync`, as
+    /// every output: see `crate::output`).
     pub fn finish(mut self) -> Result<RecordingSummary, RecordError> {
         let mut w = self.writer.take().expect("finish once");
         let summary = w.finish().map_err(|e| self.mcap(e))?;
@@ -307,7 +308,6 @@ impl McapRecorder {
         let mut buffered = w.into_inner();
         buffered.flush().map_err(io)?;
         let file = buffered.into_inner().map_err(|e| io(e.into_error()))?;
-        file.sync_all().map_err(io)?;
         drop(file);
         fs::rename(&self.tmp, &self.dest).map_err(io)?;
         Ok(RecordingSummary {

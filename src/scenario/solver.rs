@@ -23,6 +23,12 @@ pub struct Solver {
     pub newton_tol_m: f64,
     /// Newton iteration limit per step.
     pub max_newton_iterations: u32,
+    /// Samples per excitation period that `flipflow lumped` writes to its trace files
+    /// (`lumped.csv`, `lumped.mcap`) and plots: every ⌊steps per period / this⌋-th
+    /// step, and the last step. The analysis (amplitudes, phases, motion class) always
+    /// uses every step. Set it to `steps_per_period` (or pass `--every-step`) to write
+    /// every step.
+    pub output_samples_per_period: u32,
 }
 
 impl Default for Solver {
@@ -33,6 +39,7 @@ impl Default for Solver {
             duration_s: 6.0,
             newton_tol_m: 1e-12,
             max_newton_iterations: 40,
+            output_samples_per_period: 64,
         }
     }
 }
@@ -42,6 +49,13 @@ impl Solver {
     pub fn dt_s(&self, omega_rad_s: f64) -> f64 {
         self.dt_s
             .unwrap_or(std::f64::consts::TAU / omega_rad_s / self.steps_per_period as f64)
+    }
+
+    /// Steps between two samples of the trace files at `omega_rad_s` (at least 1).
+    pub fn output_decimation(&self, omega_rad_s: f64) -> usize {
+        let steps_per_period = std::f64::consts::TAU / omega_rad_s / self.dt_s(omega_rad_s);
+        ((steps_per_period / self.output_samples_per_period.max(1) as f64 + 1e-9).floor() as usize)
+            .max(1)
     }
 
     pub(super) fn validate(
@@ -98,6 +112,13 @@ impl Solver {
         }
         if self.max_newton_iterations == 0 {
             return Err(v("solver.max_newton_iterations", 0.0, "must be at least 1"));
+        }
+        if self.output_samples_per_period == 0 {
+            return Err(v(
+                "solver.output_samples_per_period",
+                0.0,
+                "must be at least 1 (the default 64 writes every 8th step at 512 steps per period)",
+            ));
         }
         Ok(())
     }

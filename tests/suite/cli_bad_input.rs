@@ -127,6 +127,16 @@ fn too_few_steps_per_period() {
 }
 
 #[test]
+fn no_output_samples() {
+    fails(
+        "nosamples",
+        None,
+        &["--set", "solver.output_samples_per_period=0"],
+        &["solver.output_samples_per_period", "at least 1"],
+    );
+}
+
+#[test]
 fn non_positive_omega() {
     fails(
         "omega0",

@@ -69,13 +69,25 @@ fn lumped_writes_trace_and_plots() {
     let csv = std::fs::read_to_string(dir.join("lumped.csv")).unwrap();
     let header = csv.lines().next().unwrap();
     assert!(header.starts_with("time_s,x1_m,x2_m"), "{header}");
-    // The CSV's x2 column reproduces the reported amplitude over the last cycles.
-    let x2: Vec<f64> = csv
+    // The CSV holds every `file_every_steps`-th step and the last one.
+    let every = v["file_every_steps"].as_u64().unwrap() as usize;
+    assert_eq!(every, 8, "64 samples per period at 512 steps per period");
+    let rows: Vec<Vec<f64>> = csv
         .lines()
         .skip(1)
-        .map(|l| l.split(',').nth(2).unwrap().parse().unwrap())
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
         .collect();
-    let last = &x2[x2.len() - 2000..];
+    assert_eq!(rows.len() as u64, v["file_samples"].as_u64().unwrap());
+    let dt = v["dt_s"].as_f64().unwrap();
+    for pair in rows.windows(2).take(100) {
+        assert!((pair[1][0] - pair[0][0] - every as f64 * dt).abs() < 1e-9 * dt.max(1.0));
+    }
+    assert_eq!(rows.last().unwrap()[0], v["simulated_s"].as_f64().unwrap());
+    // Its x2 column reproduces the reported amplitude over the steady window (64
+    // samples per period miss a peak by at most 1 − cos(π/64) = 0.12 %).
+    let from = v["steady_from_s"].as_f64().unwrap();
+    let last: Vec<f64> = rows.iter().filter(|r| r[0] >= from).map(|r| r[2]).collect();
+    assert!(last.len() > 8 * 64, "{} steady samples", last.len());
     let half_pp = 0.5
         * (last.iter().cloned().fold(f64::MIN, f64::max)
             - last.iter().cloned().fold(f64::MAX, f64::min));
@@ -83,6 +95,31 @@ fn lumped_writes_trace_and_plots() {
     assert!(
         (half_pp - reported).abs() / reported < 5e-3,
         "{half_pp} vs {reported}"
+    );
+    // --every-step writes every step of the same run.
+    let (ok, out, err) = flipflow(&[
+        "lumped",
+        "worlds/baseline.ron",
+        "--every-step",
+        "--json",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let w: serde_json::Value = serde_json::from_str(&out).unwrap();
+    assert_eq!(w["file_every_steps"], 1);
+    assert_eq!(
+        w["x2_mm"], v["x2_mm"],
+        "the analysis does not depend on the files"
+    );
+    let full = flipflow::trace::Trace::read_csv(&dir.join("lumped.csv")).unwrap();
+    assert_eq!(full.len() as u64, w["file_samples"].as_u64().unwrap());
+    let decimated = full.decimated(every);
+    let x2 = decimated.channel("x2_m").unwrap();
+    assert_eq!(x2.len(), rows.len());
+    assert!(
+        rows.iter().zip(x2).all(|(r, x)| r[2] == *x),
+        "the same samples"
     );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -467,7 +467,11 @@ fn runs_writing_to_one_folder_at_once_do_not_collide() {
     }
     assert!(crate::cli_support::temp_files_under(&dir).is_empty());
     let rows = crate::cli_support::check_csv(&out.join("lumped.csv"), true);
-    assert_eq!(rows, 34_226, "one whole 6 s run at 512 steps per period");
+    assert_eq!(
+        rows,
+        flipflow::trace::Trace::decimated_len(34_226, 8),
+        "one whole 6 s run at 512 steps per period, every 8th step and the last"
+    );
     crate::cli_support::check_mcap(&out.join("lumped.mcap"));
     let _ = std::fs::remove_dir_all(&dir);
 }

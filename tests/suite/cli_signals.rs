@@ -127,7 +127,14 @@ fn lumped_is_stopped_by(signal: &str) {
     let end = check_mcap(&out.join("lumped.mcap"));
     assert_eq!(end["complete"], "false", "{end}");
     assert_eq!(end["reason"], name(signal));
-    assert_eq!(end["steps"], (rows - 1).to_string());
+    // The files hold every `file_every_steps`-th step of those that ran, and the last.
+    let steps: usize = end["steps"].as_str().unwrap().parse().unwrap();
+    let every = s["file_every_steps"].as_u64().unwrap() as usize;
+    assert_eq!(
+        rows,
+        flipflow::trace::Trace::decimated_len(steps + 1, every)
+    );
+    assert_eq!(rows as u64, s["file_samples"].as_u64().unwrap());
     let trace = flipflow::record::read_trace_mcap(&out.join("lumped.mcap")).unwrap();
     assert_eq!(trace.len(), rows);
     // (MCAP log times are whole nanoseconds.)

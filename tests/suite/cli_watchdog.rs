@@ -72,6 +72,7 @@ fn a_lumped_run_beyond_the_frame_bound_stops_with_finished_files() {
             &world("baseline.ron"),
             "--set",
             HUGE_EXCITER,
+            "--json",
             "--out",
             out.to_str().unwrap(),
         ],
@@ -79,6 +80,7 @@ fn a_lumped_run_beyond_the_frame_bound_stops_with_finished_files() {
     );
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(3), "{err}");
+    let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
     for part in [
         "diverged at t = ",
@@ -93,7 +95,13 @@ fn a_lumped_run_beyond_the_frame_bound_stops_with_finished_files() {
     assert!(rows >= 1);
     let end = check_mcap(&out.join("lumped.mcap"));
     assert_eq!(end["end"], "diverged", "{end}");
-    assert_eq!(end["steps"], (rows - 1).to_string());
+    // Every `file_every_steps`-th step that ran, and the last one before the bound.
+    let steps: usize = end["steps"].as_str().unwrap().parse().unwrap();
+    let every = summary["file_every_steps"].as_u64().unwrap() as usize;
+    assert_eq!(
+        rows,
+        flipflow::trace::Trace::decimated_len(steps + 1, every)
+    );
     // Every row written is below the bound: the offending step is not in the trace.
     let trace = flipflow::record::read_trace_mcap(&out.join("lumped.mcap")).unwrap();
     for ch in ["x1_m", "x2_m"] {
