@@ -10,14 +10,8 @@ use std::process::Command;
 /// containing every `expect` fragment, and an empty output folder.
 fn fails(name: &str, ron: Option<&str>, args: &[&str], expect: &[&str]) {
     let dir = common::scratch("bad", name);
-    let file = match ron {
-        Some(text) => {
-            let f = dir.join(format!("{name}.ron"));
-            std::fs::write(&f, text).unwrap();
-            f
-        }
-        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/baseline.ron"),
-    };
+    let default = Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/baseline.ron");
+    let file = crate::cli_support::case_file(&dir, name, ron, &default);
     let out = dir.join("out");
     let o = Command::new(env!("CARGO_BIN_EXE_flipflow"))
         .arg("lumped")
@@ -27,16 +21,7 @@ fn fails(name: &str, ron: Option<&str>, args: &[&str], expect: &[&str]) {
         .args(args)
         .output()
         .unwrap();
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success(), "{name}: should fail");
-    assert_eq!(
-        err.trim_end().lines().count(),
-        1,
-        "{name}: one line, got {err}"
-    );
-    for e in expect {
-        assert!(err.contains(e), "{name}: `{e}` missing from: {err}");
-    }
+    crate::cli_support::one_line_failure(name, &o, expect);
     assert!(
         !out.exists() || std::fs::read_dir(&out).unwrap().next().is_none(),
         "{name}: output written"

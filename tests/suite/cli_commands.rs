@@ -18,6 +18,13 @@ fn flipflow(args: &[&str]) -> (bool, String, String) {
     )
 }
 
+/// `flipflow ARGS` succeeded and printed one JSON document (ARGS hold `--json`).
+fn flipflow_json(args: &[&str]) -> serde_json::Value {
+    let (ok, out, err) = flipflow(args);
+    assert!(ok, "{err}");
+    serde_json::from_str(&out).unwrap_or_else(|e| panic!("{e}: {out}"))
+}
+
 #[test]
 fn show_round_trips_with_overrides() {
     let (ok, out, err) = flipflow(&[
@@ -42,15 +49,13 @@ fn show_round_trips_with_overrides() {
 #[test]
 fn lumped_writes_trace_and_plots() {
     let dir = common::scratch("cli", "lumped");
-    let (ok, out, err) = flipflow(&[
+    let v = flipflow_json(&[
         "lumped",
         "worlds/baseline.ron",
         "--json",
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert!(ok, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(v["motion"], "period-1");
     for f in [
         "lumped.csv",
@@ -97,7 +102,7 @@ fn lumped_writes_trace_and_plots() {
         "{half_pp} vs {reported}"
     );
     // --every-step writes every step of the same run.
-    let (ok, out, err) = flipflow(&[
+    let w = flipflow_json(&[
         "lumped",
         "worlds/baseline.ron",
         "--every-step",
@@ -105,8 +110,6 @@ fn lumped_writes_trace_and_plots() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert!(ok, "{err}");
-    let w: serde_json::Value = serde_json::from_str(&out).unwrap();
     assert_eq!(w["file_every_steps"], 1);
     assert_eq!(
         w["x2_mm"], v["x2_mm"],
@@ -127,7 +130,7 @@ fn lumped_writes_trace_and_plots() {
 #[test]
 fn sweep_vary_gives_one_curve_per_value() {
     let dir = common::scratch("cli", "sweep");
-    let (ok, out, err) = flipflow(&[
+    let v = flipflow_json(&[
         "sweep",
         "worlds/baseline.ron",
         "--omega",
@@ -138,8 +141,6 @@ fn sweep_vary_gives_one_curve_per_value() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert!(ok, "{err}");
-    let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let curves = v.as_array().unwrap();
     assert_eq!(curves.len(), 3);
     // F0 = m r ω² follows ω.

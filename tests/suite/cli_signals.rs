@@ -45,10 +45,24 @@ fn assert_stopped_line(stderr: &[String], signal: &str) {
     );
 }
 
+/// Start `flipflow ARGS` in `dir`, wait for the stderr line holding `started`, send
+/// `signal`, and check the common contract: the exit status, the last stderr line, no
+/// temporary file left under `dir`. Gives the stdout.
+fn stop_with(dir: &std::path::Path, args: &[&str], started: &str, signal: &str) -> String {
+    let mut p = start(dir, args);
+    p.wait_for_line(started, START);
+    p.signal(signal);
+    let (status, stdout, stderr) = p.finish(END);
+    assert_eq!(status.code(), Some(code(signal)), "{stderr:?}");
+    assert_stopped_line(&stderr, signal);
+    assert!(temp_files_under(dir).is_empty());
+    stdout
+}
+
 fn run_is_stopped_by(signal: &str) {
     let dir = scratch(&format!("sig-run-{signal}"));
     let out = dir.join("frames.mcap");
-    let mut p = start(
+    let stdout = stop_with(
         &dir,
         &[
             "run",
@@ -59,13 +73,9 @@ fn run_is_stopped_by(signal: &str) {
             "--out",
             out.to_str().unwrap(),
         ],
+        "flipflow run: t = ",
+        signal,
     );
-    p.wait_for_line("flipflow run: t = ", START);
-    p.signal(signal);
-    let (status, stdout, stderr) = p.finish(END);
-    assert_eq!(status.code(), Some(code(signal)), "{stderr:?}");
-    assert_stopped_line(&stderr, signal);
-    assert!(temp_files_under(&dir).is_empty());
     let end = check_mcap(&out);
     assert_eq!(end["complete"], "false", "{end}");
     assert_eq!(end["end"], "interrupted");
@@ -95,7 +105,7 @@ fn lumped_is_stopped_by(signal: &str) {
     let out = dir.join("out");
     // A long run with a small trace: the full Grünwald–Letnikov memory costs O(N) per
     // step (about 30 s for these 285 000 steps).
-    let mut p = start(
+    let stdout = stop_with(
         &dir,
         &[
             "lumped",
@@ -110,13 +120,9 @@ fn lumped_is_stopped_by(signal: &str) {
             "--out",
             out.to_str().unwrap(),
         ],
+        "flipflow lumped: t = ",
+        signal,
     );
-    p.wait_for_line("flipflow lumped: t = ", START);
-    p.signal(signal);
-    let (status, stdout, stderr) = p.finish(END);
-    assert_eq!(status.code(), Some(code(signal)), "{stderr:?}");
-    assert_stopped_line(&stderr, signal);
-    assert!(temp_files_under(&dir).is_empty());
     let s = summary(&stdout);
     assert_eq!(s["complete"], false);
     assert_eq!(s["end"], "interrupted");
@@ -160,7 +166,7 @@ fn identify_is_stopped_by(signal: &str) {
     let out = dir.join("out");
     // Two rig runs of 400 drive cycles each (36 s simulated): far from done when the
     // signal comes.
-    let mut p = start(
+    let stdout = stop_with(
         &dir,
         &[
             "identify",
@@ -177,13 +183,9 @@ fn identify_is_stopped_by(signal: &str) {
             "--out",
             out.to_str().unwrap(),
         ],
+        " rig steps (",
+        signal,
     );
-    p.wait_for_line(" rig steps (", START);
-    p.signal(signal);
-    let (status, stdout, stderr) = p.finish(END);
-    assert_eq!(status.code(), Some(code(signal)), "{stderr:?}");
-    assert_stopped_line(&stderr, signal);
-    assert!(temp_files_under(&dir).is_empty());
     let s = summary(&stdout);
     assert_eq!(s["complete"], false);
     assert_eq!(s["end"], "interrupted");
@@ -217,7 +219,7 @@ fn sigint_finishes_an_identification() {
 fn sigterm_keeps_the_points_a_sweep_finished() {
     let dir = scratch("sig-sweep");
     let out = dir.join("out");
-    let mut p = start(
+    let stdout = stop_with(
         &dir,
         &[
             "sweep",
@@ -227,13 +229,9 @@ fn sigterm_keeps_the_points_a_sweep_finished() {
             "--out",
             out.to_str().unwrap(),
         ],
+        " points (",
+        "TERM",
     );
-    p.wait_for_line(" points (", START);
-    p.signal("TERM");
-    let (status, stdout, stderr) = p.finish(END);
-    assert_eq!(status.code(), Some(143), "{stderr:?}");
-    assert_stopped_line(&stderr, "TERM");
-    assert!(temp_files_under(&dir).is_empty());
     assert!(stdout.contains("incomplete: "), "{stdout}");
     let rows = check_csv(&out.join("sweep.csv"), false);
     assert!(rows > 0 && rows < 3000, "{rows} points");

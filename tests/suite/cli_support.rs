@@ -80,13 +80,25 @@ pub fn refused(name: &str, args: &[&str], code: i32, expect: &[&str]) -> String 
     let args: Vec<String> = args.iter().map(|a| a.replace("{out}", &out)).collect();
     let args: Vec<&str> = args.iter().map(String::as_str).collect();
     let (o, took) = run_in(&dir, &args, &[]);
-    let err = String::from_utf8_lossy(&o.stderr).into_owned();
+    let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(
         o.status.code(),
         Some(code),
         "{name}: exit status, stderr: {err}"
     );
     assert!(took < WITHIN, "{name}: took {took:?}");
+    let line = one_line_failure(name, &o, expect);
+    let left = files_under(&dir);
+    assert!(left.is_empty(), "{name}: files left: {left:?}");
+    let _ = std::fs::remove_dir_all(&dir);
+    line
+}
+
+/// Assert that the command of `o` (test case `name`) failed with one line on stderr
+/// holding every fragment of `expect`. Returns the line.
+pub fn one_line_failure(name: &str, o: &Output, expect: &[&str]) -> String {
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(!o.status.success(), "{name}: should fail");
     assert_eq!(
         err.trim_end().lines().count(),
         1,
@@ -95,10 +107,20 @@ pub fn refused(name: &str, args: &[&str], code: i32, expect: &[&str]) -> String 
     for e in expect {
         assert!(err.contains(e), "{name}: `{e}` missing from: {err}");
     }
-    let left = files_under(&dir);
-    assert!(left.is_empty(), "{name}: files left: {left:?}");
-    let _ = std::fs::remove_dir_all(&dir);
     err.trim_end().to_string()
+}
+
+/// The scenario file of a bad-input case in `dir`: `ron` written to `NAME.ron`, or
+/// `default` when there is no text.
+pub fn case_file(dir: &Path, name: &str, ron: Option<&str>, default: &Path) -> PathBuf {
+    match ron {
+        Some(text) => {
+            let f = dir.join(format!("{name}.ron"));
+            std::fs::write(&f, text).unwrap();
+            f
+        }
+        None => default.to_path_buf(),
+    }
 }
 
 /// A running `flipflow` whose stderr lines arrive on a channel.

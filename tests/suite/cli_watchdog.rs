@@ -21,15 +21,21 @@ use crate::cli_support::{check_csv, check_mcap, run_in, scratch, temp_files_unde
 /// (3.2 m) within milliseconds.
 const HUGE_EXCITER: &str = "machine.exciter.eccentricity_m=1e4";
 
-#[test]
-fn a_testbed_run_beyond_the_frame_bound_stops_with_a_finished_recording() {
-    let dir = scratch("div-run");
-    let out = dir.join("frames.mcap");
+/// `flipflow COMMAND WORLD --set HUGE_EXCITER --json --out OUT` in `dir`: exit status
+/// 3, one stderr line holding every one of `parts`, no temporary file left. Gives the
+/// JSON summary.
+fn diverge(
+    dir: &Path,
+    command: &str,
+    world_file: &str,
+    out: &Path,
+    parts: &[&str],
+) -> serde_json::Value {
     let (o, _) = run_in(
-        &dir,
+        dir,
         &[
-            "run",
-            &world("frames.ron"),
+            command,
+            &world(world_file),
             "--set",
             HUGE_EXCITER,
             "--json",
@@ -41,20 +47,33 @@ fn a_testbed_run_beyond_the_frame_bound_stops_with_a_finished_recording() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(3), "{err}");
     assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-    for part in [
-        "error: flipflow run",
-        "diverged at t = ",
-        "main_frame x displacement from rest (m)",
-        "bound of 3.2e0",
-        "marked incomplete",
-    ] {
+    for part in parts {
         assert!(err.contains(part), "`{part}` missing from {err}");
     }
-    assert!(temp_files_under(&dir).is_empty());
+    assert!(temp_files_under(dir).is_empty());
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+#[test]
+fn a_testbed_run_beyond_the_frame_bound_stops_with_a_finished_recording() {
+    let dir = scratch("div-run");
+    let out = dir.join("frames.mcap");
+    let s = diverge(
+        &dir,
+        "run",
+        "frames.ron",
+        &out,
+        &[
+            "error: flipflow run",
+            "diverged at t = ",
+            "main_frame x displacement from rest (m)",
+            "bound of 3.2e0",
+            "marked incomplete",
+        ],
+    );
     let end = check_mcap(&out);
     assert_eq!(end["complete"], "false", "{end}");
     assert_eq!(end["end"], "diverged");
-    let s: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(s["end"], "diverged");
     assert_eq!(s["divergence"]["body"], "main_frame");
     assert!(s["divergence"]["value"].as_f64().unwrap().abs() > 3.2);
@@ -65,32 +84,18 @@ fn a_testbed_run_beyond_the_frame_bound_stops_with_a_finished_recording() {
 fn a_lumped_run_beyond_the_frame_bound_stops_with_finished_files() {
     let dir = scratch("div-lumped");
     let out = dir.join("out");
-    let (o, _) = run_in(
+    let summary = diverge(
         &dir,
+        "lumped",
+        "baseline.ron",
+        &out,
         &[
-            "lumped",
-            &world("baseline.ron"),
-            "--set",
-            HUGE_EXCITER,
-            "--json",
-            "--out",
-            out.to_str().unwrap(),
+            "diverged at t = ",
+            "(step ",
+            "displacement",
+            "beyond the watchdog's bound",
         ],
-        &[],
     );
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert_eq!(o.status.code(), Some(3), "{err}");
-    let summary: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-    for part in [
-        "diverged at t = ",
-        "(step ",
-        "displacement",
-        "beyond the watchdog's bound",
-    ] {
-        assert!(err.contains(part), "`{part}` missing from {err}");
-    }
-    assert!(temp_files_under(&dir).is_empty());
     let rows = check_csv(&out.join("lumped.csv"), true);
     assert!(rows >= 1);
     let end = check_mcap(&out.join("lumped.mcap"));

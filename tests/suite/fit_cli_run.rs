@@ -3,36 +3,59 @@
 
 use crate::common;
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
+use std::process::Output;
 
-fn bin() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_flipflow"))
+/// `flipflow fit ARGS --out OUT`; `@name` in ARGS stands for the sample file
+/// `assets/materials/name`.
+fn fit(args: &[&str], out: &Path) -> Output {
+    let samples = Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/materials");
+    let args: Vec<std::ffi::OsString> = args
+        .iter()
+        .map(|a| match a.strip_prefix('@') {
+            Some(name) => samples.join(name).into_os_string(),
+            None => a.into(),
+        })
+        .collect();
+    std::process::Command::new(env!("CARGO_BIN_EXE_flipflow"))
+        .arg("fit")
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .output()
+        .unwrap()
 }
 
-fn sample(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("assets/materials")
-        .join(name)
+/// The command failed, said `expect` on stderr, and wrote no output folder.
+fn refused(o: &Output, expect: &str, out: &Path) {
+    assert!(!o.status.success());
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains(expect), "`{expect}` missing from {err}");
+    assert!(!out.exists(), "no output folder on bad input");
+}
+
+/// The command succeeded and printed one JSON document.
+fn json(o: &Output) -> serde_json::Value {
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).expect("stdout is one JSON document")
 }
 
 #[test]
 fn hyperelastic_json_ranks_ogden3_first_and_writes_outputs() {
     let out = common::scratch("fit", "ok").join("out");
-    let o = bin()
-        .args(["fit", "hyperelastic", "--json", "--uniaxial"])
-        .arg(sample("uniaxial.csv"))
-        .arg("--compression")
-        .arg(sample("compression.csv"))
-        .arg("--planar")
-        .arg(sample("planar.csv"))
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value =
-        serde_json::from_slice(&o.stdout).expect("stdout is one JSON document");
+    let v = json(&fit(
+        &[
+            "hyperelastic",
+            "--json",
+            "--uniaxial",
+            "@uniaxial.csv",
+            "--compression",
+            "@compression.csv",
+            "--planar",
+            "@planar.csv",
+        ],
+        &out,
+    ));
     assert_eq!(v["models"][0]["model"], "ogden3");
     assert_eq!(v["models"].as_array().unwrap().len(), 5);
     assert_eq!(v["data"].as_array().unwrap().len(), 3);
@@ -56,17 +79,8 @@ fn bad_hyperelastic_input_fails_without_output() {
     let bad = dir.join("u.csv");
     std::fs::write(&bad, "strain,nominal_stress_mpa\n0.1,1.0\n0.2,NaN\n").unwrap();
     let out = dir.join("out");
-    let o = bin()
-        .args(["fit", "hyperelastic", "--uniaxial"])
-        .arg(&bad)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(!o.status.success());
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("u.csv:3:2:"), "{err}");
-    assert!(!out.exists(), "no output folder on bad input");
+    let o = fit(&["hyperelastic", "--uniaxial", bad.to_str().unwrap()], &out);
+    refused(&o, "u.csv:3:2:", &out);
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -76,26 +90,20 @@ fn prony_fails_on_unsorted_times_and_succeeds_on_the_sample() {
     let bad = dir.join("r.csv");
     std::fs::write(&bad, "time_s,force_n\n0,100\n20,90\n10,95\n").unwrap();
     let out = dir.join("out");
-    let o = bin()
-        .args(["fit", "prony", "--relaxation"])
-        .arg(&bad)
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("r.csv:4:1:"));
-    assert!(!out.exists());
+    let o = fit(&["prony", "--relaxation", bad.to_str().unwrap()], &out);
+    refused(&o, "r.csv:4:1:", &out);
 
-    let o = bin()
-        .args(["fit", "prony", "--json", "--terms", "1..3", "--relaxation"])
-        .arg(sample("relaxation.csv"))
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let v = json(&fit(
+        &[
+            "prony",
+            "--json",
+            "--terms",
+            "1..3",
+            "--relaxation",
+            "@relaxation.csv",
+        ],
+        &out,
+    ));
     assert_eq!(v["recommended_order"], 2);
     assert_eq!(v["fits"].as_array().unwrap().len(), 3);
     assert!(out.join("prony.png").is_file() && out.join("prony.ron").is_file());
@@ -105,55 +113,51 @@ fn prony_fails_on_unsorted_times_and_succeeds_on_the_sample() {
 #[test]
 fn bad_terms_are_rejected() {
     let out = common::scratch("fit", "terms").join("out");
-    let o = bin()
-        .args(["fit", "prony", "--terms", "0..5", "--relaxation"])
-        .arg(sample("relaxation.csv"))
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("--terms"));
-    assert!(!out.exists());
+    let o = fit(
+        &[
+            "prony",
+            "--terms",
+            "0..5",
+            "--relaxation",
+            "@relaxation.csv",
+        ],
+        &out,
+    );
+    refused(&o, "--terms", &out);
 }
 
 #[test]
 fn equibiaxial_file_is_used_directly_and_conflicts_with_compression() {
     let out = common::scratch("fit", "equi").join("out");
-    let o = bin()
-        .args([
-            "fit",
+    let v = json(&fit(
+        &[
             "hyperelastic",
             "--json",
             "--models",
             "nh,ogden1",
             "--uniaxial",
-        ])
-        .arg(sample("uniaxial.csv"))
-        .arg("--equibiaxial")
-        .arg(sample("equibiaxial.csv"))
-        .arg("--out")
-        .arg(&out)
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+            "@uniaxial.csv",
+            "--equibiaxial",
+            "@equibiaxial.csv",
+        ],
+        &out,
+    ));
     assert_eq!(v["data"][1]["mode"], "equibiaxial");
     assert_eq!(v["data"][1]["points"], 20);
     assert_eq!(v["models"].as_array().unwrap().len(), 2);
 
     let out2 = common::scratch("fit", "conflict").join("out");
-    let o = bin()
-        .args(["fit", "hyperelastic", "--uniaxial"])
-        .arg(sample("uniaxial.csv"))
-        .arg("--equibiaxial")
-        .arg(sample("equibiaxial.csv"))
-        .arg("--compression")
-        .arg(sample("compression.csv"))
-        .arg("--out")
-        .arg(&out2)
-        .output()
-        .unwrap();
-    assert!(!o.status.success());
-    assert!(!out2.exists());
+    let o = fit(
+        &[
+            "hyperelastic",
+            "--uniaxial",
+            "@uniaxial.csv",
+            "--equibiaxial",
+            "@equibiaxial.csv",
+            "--compression",
+            "@compression.csv",
+        ],
+        &out2,
+    );
+    refused(&o, "compression", &out2);
 }

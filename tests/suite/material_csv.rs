@@ -11,6 +11,18 @@ fn stress(text: &str, kind: CurveKind) -> Result<flipflow::material::StressCurve
     parse_stress_curve(text, Path::new("u.csv"), kind)
 }
 
+/// The cell error that `text` gives: its kind, line, column (1-based) and message.
+fn cell_error(text: &str, kind: CurveKind) -> (&'static str, usize, usize, String) {
+    let e = stress(text, kind).unwrap_err();
+    let message = e.to_string();
+    match e {
+        DataError::NonNumeric { line, column, .. } => ("NonNumeric", line, column, message),
+        DataError::NotFinite { line, column, .. } => ("NotFinite", line, column, message),
+        DataError::OutOfRange { line, column, .. } => ("OutOfRange", line, column, message),
+        other => panic!("not a cell error: {other:?}"),
+    }
+}
+
 #[test]
 fn good_stress_file_parses_in_si() {
     let c = stress(
@@ -44,121 +56,55 @@ fn missing_column_names_file_line_and_column() {
 
 #[test]
 fn non_numeric_cell_names_line_and_column() {
-    let e = stress(
+    let (kind, line, column, m) = cell_error(
         "strain,nominal_stress_mpa\n0.1,1.0\n0.2,abc\n",
         CurveKind::Tension,
-    )
-    .unwrap_err();
-    assert!(
-        matches!(
-            e,
-            DataError::NonNumeric {
-                line: 3,
-                column: 2,
-                ..
-            }
-        ),
-        "{e:?}"
     );
-    assert!(e.to_string().starts_with("u.csv:3:2:") && e.to_string().contains("abc"));
+    assert_eq!((kind, line, column), ("NonNumeric", 3, 2), "{m}");
+    assert!(m.starts_with("u.csv:3:2:") && m.contains("abc"), "{m}");
 }
 
 #[test]
 fn nan_is_rejected_with_line_and_column() {
-    let e = stress(
+    let (kind, line, column, m) = cell_error(
         "strain,nominal_stress_mpa\n0.1,1.0\n0.2,2.0\nNaN,3.0\n",
         CurveKind::Tension,
-    )
-    .unwrap_err();
-    assert!(
-        matches!(
-            e,
-            DataError::NotFinite {
-                line: 4,
-                column: 1,
-                ..
-            }
-        ),
-        "{e:?}"
     );
-    assert!(e.to_string().starts_with("u.csv:4:1:"));
-    let e = stress("strain,nominal_stress_mpa\n0.1,inf\n", CurveKind::Tension).unwrap_err();
-    assert!(matches!(
-        e,
-        DataError::NotFinite {
-            line: 2,
-            column: 2,
-            ..
-        }
-    ));
+    assert_eq!((kind, line, column), ("NotFinite", 4, 1), "{m}");
+    assert!(m.starts_with("u.csv:4:1:"), "{m}");
+    let (kind, line, column, m) =
+        cell_error("strain,nominal_stress_mpa\n0.1,inf\n", CurveKind::Tension);
+    assert_eq!((kind, line, column), ("NotFinite", 2, 2), "{m}");
 }
 
 #[test]
 fn negative_stretch_is_rejected() {
-    let e = stress(
+    let (kind, line, column, m) = cell_error(
         "stretch,nominal_stress_mpa\n1.2,1.0\n-0.5,1.0\n",
         CurveKind::Tension,
-    )
-    .unwrap_err();
-    assert!(
-        matches!(
-            e,
-            DataError::OutOfRange {
-                line: 3,
-                column: 1,
-                ..
-            }
-        ),
-        "{e:?}"
     );
-    assert!(
-        e.to_string().starts_with("u.csv:3:1: stretch = -0.5"),
-        "{e}"
-    );
+    assert_eq!((kind, line, column), ("OutOfRange", 3, 1), "{m}");
+    assert!(m.starts_with("u.csv:3:1: stretch = -0.5"), "{m}");
     // A strain of −1 or less is a stretch of zero or less.
-    let e = stress(
+    let (kind, line, column, m) = cell_error(
         "strain,nominal_stress_mpa\n-1.2,-1.0\n",
         CurveKind::Compression,
-    )
-    .unwrap_err();
-    assert!(matches!(
-        e,
-        DataError::OutOfRange {
-            line: 2,
-            column: 1,
-            ..
-        }
-    ));
+    );
+    assert_eq!((kind, line, column), ("OutOfRange", 2, 1), "{m}");
 }
 
 #[test]
 fn compression_file_must_hold_compression() {
-    let e = stress(
+    let (kind, line, column, m) = cell_error(
         "strain,nominal_stress_mpa\n0.1,-1.0\n",
         CurveKind::Compression,
-    )
-    .unwrap_err();
-    assert!(matches!(
-        e,
-        DataError::OutOfRange {
-            line: 2,
-            column: 1,
-            ..
-        }
-    ));
-    let e = stress(
+    );
+    assert_eq!((kind, line, column), ("OutOfRange", 2, 1), "{m}");
+    let (kind, line, column, m) = cell_error(
         "strain,nominal_stress_mpa\n-0.1,1.0\n",
         CurveKind::Compression,
-    )
-    .unwrap_err();
-    assert!(matches!(
-        e,
-        DataError::OutOfRange {
-            line: 2,
-            column: 2,
-            ..
-        }
-    ));
+    );
+    assert_eq!((kind, line, column), ("OutOfRange", 2, 2), "{m}");
 }
 
 #[test]

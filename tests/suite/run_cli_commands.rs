@@ -5,7 +5,7 @@
 
 use crate::common;
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Output};
 
 const FRAMES: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/worlds/frames.ron");
@@ -48,14 +48,7 @@ fn short_run_writes_a_recording_and_a_json_summary() {
 /// every `expect` fragment, and writes nothing.
 fn run_fails(name: &str, ron: Option<&str>, args: &[&str], expect: &[&str]) {
     let dir = common::scratch("runcli", name);
-    let file = match ron {
-        Some(text) => {
-            let f = dir.join(format!("{name}.ron"));
-            std::fs::write(&f, text).unwrap();
-            f
-        }
-        None => PathBuf::from(FRAMES),
-    };
+    let file = crate::cli_support::case_file(&dir, name, ron, Path::new(FRAMES));
     let out = dir.join("x.mcap");
     let mut all = vec![
         "run",
@@ -65,16 +58,7 @@ fn run_fails(name: &str, ron: Option<&str>, args: &[&str], expect: &[&str]) {
     ];
     all.extend_from_slice(args);
     let o = flipflow(&all, &[]);
-    let err = String::from_utf8_lossy(&o.stderr);
-    assert!(!o.status.success(), "{name}: should fail");
-    assert_eq!(
-        err.trim_end().lines().count(),
-        1,
-        "{name}: one line, got {err}"
-    );
-    for e in expect {
-        assert!(err.contains(e), "{name}: `{e}` missing from: {err}");
-    }
+    crate::cli_support::one_line_failure(name, &o, expect);
     let left: Vec<_> = std::fs::read_dir(&dir)
         .unwrap()
         .map(|e| e.unwrap().file_name())

@@ -9,7 +9,6 @@ use std::path::Path;
 
 use flipflow::record::{self, Metadata};
 use flipflow::scenario::Scenario;
-use flipflow::testbed::Testbed;
 use foxglove::messages::{FrameTransforms, SceneUpdate};
 use prost::Message as _;
 
@@ -45,33 +44,8 @@ fn cases() -> Vec<Case> {
 
 /// Record `steps` steps of `world` (with `particles` particles if it has a deck) and
 /// return the MCAP bytes.
-fn record_testbed(world: &str, particles: Option<usize>, steps: usize) -> Vec<u8> {
-    static RUN: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
-    let run = RUN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-    let dir = std::env::temp_dir().join(format!(
-        "flipflow-layout-{}-{run}-{}",
-        std::process::id(),
-        world.replace('/', "_")
-    ));
-    let file = dir.join("layout.mcap");
-    let mut s = Scenario::load(&Path::new(ROOT).join(world)).unwrap();
-    if let Some(n) = particles {
-        s.particles.count = n;
-    }
-    let mut tb = Testbed::new(&s).unwrap();
-    flipflow::machine::install(&mut tb, &s).unwrap();
-    tb.start_recording(
-        &file,
-        &Metadata::new("testbed", &s.to_ron(), s.seed, tb.dt_s()),
-    )
-    .unwrap();
-    for _ in 0..steps {
-        tb.step().unwrap();
-    }
-    tb.finish_recording().unwrap();
-    let bytes = std::fs::read(&file).unwrap();
-    std::fs::remove_dir_all(&dir).unwrap();
-    bytes
+fn record_testbed(world: &str, particles: Option<usize>, steps: u64) -> Vec<u8> {
+    crate::common::record_testbed(world, particles, |_| steps).0
 }
 
 /// What `flipflow lumped worlds/baseline.ron` writes as `lumped.mcap`, for 0.3 s.

@@ -5,42 +5,15 @@
 //! particles together.
 
 use std::collections::{BTreeMap, BTreeSet};
-use std::path::Path;
 
-use flipflow::record::{self, Metadata};
-use flipflow::scenario::Scenario;
-use flipflow::testbed::Testbed;
+use flipflow::record;
 use foxglove::messages::SceneUpdate;
 use prost::Message as _;
 
 /// Record `duration_s` of `world` (with `particles` particles if it has a deck);
 /// returns the MCAP bytes, the time step and the steps run.
 fn record_world(world: &str, particles: Option<usize>, duration_s: f64) -> (Vec<u8>, f64, u64) {
-    let dir = std::env::temp_dir().join(format!(
-        "flipflow-recording-{}-{}",
-        std::process::id(),
-        world.replace('/', "_")
-    ));
-    let file = dir.join("run.mcap");
-    let mut s = Scenario::load(&Path::new(env!("CARGO_MANIFEST_DIR")).join(world)).unwrap();
-    if let Some(n) = particles {
-        s.particles.count = n;
-    }
-    let mut tb = Testbed::new(&s).unwrap();
-    flipflow::machine::install(&mut tb, &s).unwrap();
-    tb.start_recording(
-        &file,
-        &Metadata::new("testbed", &s.to_ron(), s.seed, tb.dt_s()),
-    )
-    .unwrap();
-    let steps = (duration_s / tb.dt_s()).round() as u64;
-    for _ in 0..steps {
-        tb.step().unwrap();
-    }
-    tb.finish_recording().unwrap();
-    let bytes = std::fs::read(&file).unwrap();
-    std::fs::remove_dir_all(&dir).unwrap();
-    (bytes, tb.dt_s(), steps)
+    crate::common::record_testbed(world, particles, |dt| (duration_s / dt).round() as u64)
 }
 
 /// Log times (ns) of each topic, in file order.

@@ -15,6 +15,36 @@ pub fn scratch(file: &str, name: &str) -> PathBuf {
     d
 }
 
+/// Record `world` (with `particles` particles if it has a deck) in the testbed for
+/// `steps(dt)` steps; gives the MCAP bytes, the time step and the steps run.
+pub fn record_testbed(
+    world: &str,
+    particles: Option<usize>,
+    steps: impl FnOnce(f64) -> u64,
+) -> (Vec<u8>, f64, u64) {
+    static RUN: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let run = RUN.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = scratch("record", &format!("{run}-{}", world.replace('/', "_")));
+    let file = dir.join("run.mcap");
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(world);
+    let mut s = flipflow::scenario::Scenario::load(&path).unwrap();
+    if let Some(n) = particles {
+        s.particles.count = n;
+    }
+    let mut tb = flipflow::testbed::Testbed::new(&s).unwrap();
+    flipflow::machine::install(&mut tb, &s).unwrap();
+    let meta = flipflow::record::Metadata::new("testbed", &s.to_ron(), s.seed, tb.dt_s());
+    tb.start_recording(&file, &meta).unwrap();
+    let steps = steps(tb.dt_s());
+    for _ in 0..steps {
+        tb.step().unwrap();
+    }
+    tb.finish_recording().unwrap();
+    let bytes = std::fs::read(&file).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    (bytes, tb.dt_s(), steps)
+}
+
 /// The loaded machine's time step with a panel, s (the loaded worlds').
 pub const DECK_DT_S: f64 = 4e-4;
 
