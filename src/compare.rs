@@ -108,22 +108,18 @@ pub fn compare_traces(
         start_s: first as f64 * period,
     };
     let signal = |name: &str| -> Result<SignalComparison, TestbedError> {
-        let l = amplitudes(
-            &lumped.time_s,
-            channel(lumped, name)?,
-            bl,
-            &common,
-            omega,
-            a.amplitude,
-        );
-        let t = amplitudes(
-            &testbed.time_s,
-            channel(testbed, name)?,
-            bt,
-            &common,
-            omega,
-            a.amplitude,
-        );
+        let over_common = |trace: &Trace, bounds| -> Result<_, TestbedError> {
+            let x = channel(trace, name)?;
+            Ok(amplitudes(
+                &trace.time_s,
+                x,
+                bounds,
+                &common,
+                omega,
+                a.amplitude,
+            ))
+        };
+        let (l, t) = (over_common(lumped, bl)?, over_common(testbed, bt)?);
         Ok(SignalComparison {
             lumped_amplitude_m: l.steady_mean,
             testbed_amplitude_m: t.steady_mean,

@@ -89,7 +89,7 @@ impl Trace {
         let n = self.time_s.len();
         let pick = |v: &[f64]| -> Vec<f64> {
             let mut out: Vec<f64> = v.iter().step_by(k).copied().collect();
-            if n > 0 && (n - 1) % k != 0 {
+            if n > 0 && !(n - 1).is_multiple_of(k) {
                 out.push(v[n - 1]);
             }
             out
@@ -113,7 +113,7 @@ impl Trace {
         let k = k.max(1);
         match n {
             0 => 0,
-            n => (n - 1) / k + 1 + usize::from((n - 1) % k != 0),
+            n => (n - 1) / k + 1 + usize::from(!(n - 1).is_multiple_of(k)),
         }
     }
 

@@ -60,7 +60,7 @@ pub fn steady_phase_portrait(run: &crate::lumped::LumpedRun, every: usize) -> (C
     let point = |i: usize| (x2[i] * 1e3, v2[i]);
     let every = every.max(1);
     let mut phase: Vec<(f64, f64)> = (start..x2.len()).step_by(every).map(point).collect();
-    if x2.len() > start && (x2.len() - 1 - start) % every != 0 {
+    if x2.len() > start && !(x2.len() - 1 - start).is_multiple_of(every) {
         phase.push(point(x2.len() - 1));
     }
     // The section the motion class was judged on (analysis::steady).

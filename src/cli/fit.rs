@@ -59,6 +59,13 @@ pub struct HyperelasticArgs {
     /// Models to fit: mr, nh, yeoh, ogden1, ogden2, ogden3, ab.
     #[arg(long, default_value = "mr,nh,yeoh,ogden3,ab")]
     models: String,
+    #[command(flatten)]
+    output: FitOutput,
+}
+
+/// The output options every fit shares.
+#[derive(Debug, Args)]
+pub struct FitOutput {
     /// Print one JSON document on stdout instead of the table.
     #[arg(long)]
     json: bool,
@@ -79,15 +86,8 @@ pub struct PronyArgs {
     /// Prony orders to fit: `N` or `A..B` within 1..4.
     #[arg(long, default_value = "1..4")]
     terms: String,
-    /// Print one JSON document on stdout instead of the table.
-    #[arg(long)]
-    json: bool,
-    /// Output folder.
-    #[arg(long, default_value = DEFAULT_OUT)]
-    out: PathBuf,
-    /// Seed of the multi-start generator.
-    #[arg(long, default_value_t = FitOptions::default().seed)]
-    seed: u64,
+    #[command(flatten)]
+    output: FitOutput,
 }
 
 /// Arguments of `flipflow fit synth`.
@@ -169,10 +169,10 @@ fn hyperelastic(a: HyperelasticArgs) -> Result<()> {
         ));
     }
     let opts = FitOptions {
-        seed: a.seed,
+        seed: a.output.seed,
         ..FitOptions::default()
     };
-    let pb = progress(kinds.len(), a.json);
+    let pb = progress(kinds.len(), a.output.json);
     let mut results = Vec::new();
     for k in &kinds {
         pb.set_message(k.name());
@@ -184,10 +184,10 @@ fn hyperelastic(a: HyperelasticArgs) -> Result<()> {
 
     let ron = report::hyperelastic_ron(&results);
     let outs = [
-        a.out.join("hyperelastic.png"),
-        a.out.join("hyperelastic.csv"),
-        a.out.join("hyperelastic.json"),
-        a.out.join("hyperelastic.ron"),
+        a.output.out.join("hyperelastic.png"),
+        a.output.out.join("hyperelastic.csv"),
+        a.output.out.join("hyperelastic.json"),
+        a.output.out.join("hyperelastic.ron"),
     ];
     let json = report::hyperelastic_json(&results, &data, &ron, &path_list(&outs));
     let charts = report::hyperelastic_charts(&results, &data);
@@ -195,7 +195,7 @@ fn hyperelastic(a: HyperelasticArgs) -> Result<()> {
     write(&outs[1], &report::hyperelastic_csv(&results, &data))?;
     write(&outs[2], &serde_json::to_string_pretty(&json)?)?;
     write(&outs[3], &ron)?;
-    if a.json {
+    if a.output.json {
         println!("{}", serde_json::to_string(&json)?);
     } else {
         for d in &data {
@@ -240,22 +240,22 @@ fn prony(a: PronyArgs) -> Result<()> {
     )?;
     let curve = read_relaxation(&a.relaxation)?;
     let opts = FitOptions {
-        seed: a.seed,
+        seed: a.output.seed,
         ..FitOptions::default()
     };
     let (fits, pick) = fit_prony_orders(&curve, orders, &opts)?;
     let ron = report::prony_ron(&fits[pick]);
     let outs = [
-        a.out.join("prony.png"),
-        a.out.join("prony.json"),
-        a.out.join("prony.ron"),
+        a.output.out.join("prony.png"),
+        a.output.out.join("prony.json"),
+        a.output.out.join("prony.ron"),
     ];
     let json = report::prony_json(&curve, &fits, pick, &ron, &path_list(&outs));
     save_png(&report::prony_chart(&curve, &fits), &outs[0], (900, 600))
         .context("writing the plot")?;
     write(&outs[1], &serde_json::to_string_pretty(&json)?)?;
     write(&outs[2], &ron)?;
-    if a.json {
+    if a.output.json {
         println!("{}", serde_json::to_string(&json)?);
     } else {
         println!(

@@ -154,7 +154,7 @@ impl LumpedModel {
         let t = (self.step + 1) as f64 * h;
         let (c, s) = self.phase;
         let (rc, rs) = self.rotation;
-        let phase = if (self.step + 1) % PHASE_RESYNC_STEPS == 0 {
+        let phase = if (self.step + 1).is_multiple_of(PHASE_RESYNC_STEPS) {
             let (s, c) = (self.omega_rad_s * t).sin_cos();
             (c, s)
         } else {

@@ -279,16 +279,16 @@ pub fn parse_relaxation(text: &str, file: &Path) -> Result<RelaxationCurve, Data
                 "is negative; time starts at 0 s when the strain is applied",
             ));
         }
-        if let Some(&prev) = time_s.last() {
-            if ti <= prev {
-                return Err(DataError::UnsortedTime {
-                    file: file.to_path_buf(),
-                    line: *line,
-                    column: tcol + 1,
-                    value: ti,
-                    previous: prev,
-                });
-            }
+        if let Some(&prev) = time_s.last()
+            && ti <= prev
+        {
+            return Err(DataError::UnsortedTime {
+                file: file.to_path_buf(),
+                line: *line,
+                column: tcol + 1,
+                value: ti,
+                previous: prev,
+            });
         }
         if time_s.is_empty() && yname != "g_r" {
             if ti != 0.0 {

@@ -73,10 +73,10 @@ fn located<T>(
                 if !msg.starts_with(&format!("{file}:{l}")) {
                     return Err(format!("line not after the file: {msg}"));
                 }
-                if let Some(c) = column {
-                    if c == 0 || c > row.split(',').count() {
-                        return Err(format!("column {c} not in line {l} {row:?}: {msg}"));
-                    }
+                if let Some(c) = column
+                    && (c == 0 || c > row.split(',').count())
+                {
+                    return Err(format!("column {c} not in line {l} {row:?}: {msg}"));
                 }
             }
             Ok(())
