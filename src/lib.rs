@@ -27,6 +27,7 @@ pub mod plot;
 pub mod record;
 pub mod reference;
 pub mod scenario;
+pub mod screen;
 pub mod special;
 pub mod spring;
 pub mod testbed;
