@@ -105,14 +105,16 @@ pub fn separation(classes: &[ClassProducts], cut_m: f64) -> Separation {
 }
 
 /// Gaudin's probability that a sphere of diameter `d_m`, presented once at a random
-/// position over a rectangular aperture `a_m` × `b_m` in a plate whose bars are
-/// `bar_m` wide, passes without touching the bars:
-/// p = (a − d)(b − d) / ((a + w)(b + w)), zero when the sphere does not fit.
-pub fn gaudin_passage(a_m: f64, b_m: f64, bar_m: f64, d_m: f64) -> f64 {
-    if d_m >= a_m || d_m >= b_m {
+/// position over a rectangular aperture `aperture_m` = a × b on a grid of pitch
+/// `pitch_m` (aperture plus bar width w in each direction), passes without touching
+/// the bars: p = (a − d)(b − d) / ((a + w_a)(b + w_b)), zero when the sphere does not
+/// fit. With equal bars this is the textbook (a − d)(b − d) / ((a + w)(b + w)).
+pub fn gaudin_passage(aperture_m: [f64; 2], pitch_m: [f64; 2], d_m: f64) -> f64 {
+    let [a, b] = aperture_m;
+    if d_m >= a || d_m >= b {
         return 0.0;
     }
-    (a_m - d_m) * (b_m - d_m) / ((a_m + bar_m) * (b_m + bar_m))
+    (a - d_m) * (b - d_m) / (pitch_m[0] * pitch_m[1])
 }
 
 #[cfg(test)]
@@ -182,10 +184,15 @@ mod tests {
     fn gaudin_limits() {
         // A point passes with the open-area fraction; a sphere as wide as the short
         // side never passes.
-        let open = 8.0 * 25.0 / ((8.0 + 12.5) * (25.0 + 12.5));
-        assert!((gaudin_passage(8.0, 25.0, 12.5, 0.0) - open).abs() < 1e-15);
-        assert_eq!(gaudin_passage(8.0, 25.0, 5.0, 8.0), 0.0);
-        let p = |d| gaudin_passage(8.0, 25.0, 5.0, d);
+        let (hole, pitch) = ([8.0, 25.0], [20.5, 37.5]);
+        let open = 8.0 * 25.0 / (20.5 * 37.5);
+        assert!((gaudin_passage(hole, pitch, 0.0) - open).abs() < 1e-15);
+        assert_eq!(gaudin_passage(hole, pitch, 8.0), 0.0);
+        let p = |d| gaudin_passage(hole, [13.0, 30.0], d);
         assert!(p(2.0) > p(4.0) && p(4.0) > p(6.0) && p(6.0) > 0.0);
+        // Equal bars w: the textbook form.
+        let w = 3.0;
+        let textbook = (8.0 - 2.0) * (25.0 - 2.0) / ((8.0 + w) * (25.0 + w));
+        assert!((gaudin_passage(hole, [8.0 + w, 25.0 + w], 2.0) - textbook).abs() < 1e-15);
     }
 }
