@@ -66,6 +66,7 @@ mod record_roundtrip;
 mod run_cli_commands;
 mod run_cli_interrupt;
 mod scenario_set_variants;
+mod screen_conveying;
 mod screen_passage;
 mod spring_tangent;
 mod spring_x0_tracker;
