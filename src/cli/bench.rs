@@ -30,10 +30,26 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         ("testbed", || Ok(crate::testbed::bench_figures())),
         ("optimize", || Ok(crate::optimize::bench_figures())),
     ];
+    // Without --full, the steady DEM tray at 800 and 3 200 particles runs only when
+    // asked for (`--only dem-steady`, ~2 CPU-minutes); --full adds 12 800.
+    let groups: Vec<Group> = if !args.full && args.only.as_deref() == Some("dem-steady") {
+        vec![("dem-steady", || {
+            Ok(crate::dem::bench::steady_figures(
+                &crate::dem::bench::STEADY_COUNTS,
+            ))
+        })]
+    } else {
+        groups
+    };
     // Long benchmarks (minutes on two cores) run only with --full.
     let long: Vec<Group> = vec![
         ("optimize-full", crate::optimize::bench_full_figures),
         ("dem", || Ok(crate::dem::bench_figures())),
+        ("dem-steady", || {
+            let mut counts = crate::dem::bench::STEADY_COUNTS.to_vec();
+            counts.push(crate::dem::bench::STEADY_COUNT_FULL);
+            Ok(crate::dem::bench::steady_figures(&counts))
+        }),
         ("panel", || Ok(crate::panel::bench_figures())),
         ("machine", crate::machine::bench_figures),
     ];

@@ -20,3 +20,4 @@ pub mod run;
 pub mod show;
 pub mod signals;
 pub mod sweep;
+pub mod tray_run;

@@ -77,6 +77,9 @@ struct Summary {
 /// Run `flipflow run`.
 pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let scenario = args.scenario.load()?;
+    if scenario.tray.is_some() {
+        return crate::cli::tray_run::run(&args, scenario);
+    }
     let duration = args.duration.unwrap_or(scenario.solver.duration_s);
     if !(duration.is_finite() && duration > 0.0) {
         bail!("--duration {duration}: the simulated duration must be a positive number of seconds");

@@ -359,3 +359,66 @@ pub fn thread_cpu_s() -> f64 {
     }
     ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9
 }
+
+/// Periods of steady vibration the steady benchmark times (after
+/// [`TraySection::steady_from_s`](super::TraySection)).
+pub const STEADY_PERIODS: f64 = 4.0;
+/// Counts of the steady benchmark without `--full` (12 800 takes ~15 CPU-minutes).
+pub const STEADY_COUNTS: [usize; 2] = [800, 3200];
+/// The further count of the steady benchmark with `--full`.
+pub const STEADY_COUNT_FULL: usize = 12_800;
+
+/// The steady-vibration run of the bare tray (`worlds/dem_tray.ron`'s defaults) with
+/// `count` particles: settled, vibrated for the first second, then [`STEADY_PERIODS`]
+/// periods timed (process CPU).
+pub fn steady_run(count: usize, section: &super::TraySection) -> super::TrayRun {
+    let particles = ParticlesConfig {
+        count,
+        ..ParticlesConfig::paper()
+    };
+    let period = std::f64::consts::TAU / section.omega_rad_s;
+    let duration = section.steady_from_s + STEADY_PERIODS * period;
+    super::run_tray(section, &particles, 1, duration, None, &mut |_| {})
+        .expect("the paper's particles are valid")
+}
+
+/// Figures of the steady-vibration benchmark at `counts`: CPU µs per particle-step
+/// (process CPU, every thread) and its ratio to the first count's, wall and CPU s per
+/// simulated s, and the bed's observables.
+pub fn steady_figures(counts: &[usize]) -> Vec<Figure> {
+    let section = super::TraySection::default();
+    let mut out = Vec::new();
+    let mut first = None;
+    for &n in counts {
+        let r = steady_run(n, &section);
+        let tag = format!(
+            "dem tray steady (from {} s, {STEADY_PERIODS} periods), {n} particles",
+            section.steady_from_s
+        );
+        let fig = |what: &str, value: f64, unit: &str, target: &str| {
+            Figure::new(format!("{tag}: {what}"), value, unit, target)
+        };
+        let Some(t) = r.timing else { continue };
+        let us = t.cpu_per_particle_step_us;
+        let base = *first.get_or_insert(us);
+        out.push(fig("CPU per particle-step", us, "µs", "flat across counts"));
+        out.push(fig(
+            "CPU per particle-step over the first count's",
+            us / base,
+            "×",
+            "<= 1.3",
+        ));
+        out.push(fig("CPU s per simulated s", t.cpu_per_sim_s, "s/s", ""));
+        out.push(fig("wall s per simulated s", t.wall_per_sim_s, "s/s", ""));
+        if let Some(o) = r.steady {
+            out.push(fig(
+                "COM height above the deck",
+                o.com_height_above_deck_m * 1e3,
+                "mm",
+                "",
+            ));
+            out.push(fig("KE per particle", o.ke_per_particle_j * 1e3, "mJ", ""));
+        }
+    }
+    out
+}

@@ -33,11 +33,13 @@ mod bed;
 pub mod bench;
 mod error;
 mod material;
+mod observables;
 mod params;
 mod profile;
 mod screening;
 mod spawn;
 mod tray;
+mod world;
 
 pub use crate::scenario::{
     DEFAULT_RESTITUTION, FrictionPairs, PAPER_APERTURE_SHORT_M, PAPER_DENSITY_KG_M3,
@@ -53,6 +55,7 @@ pub use bed::ParticleBed;
 pub use bench::bench_figures;
 pub use error::DemError;
 pub use material::{MaterialTable, MaterialTag, PairwiseMaterials, PairwiseMode, TAG_COUNT};
+pub use observables::{BedObservables, bed_observables};
 pub use params::{
     DEFAULT_MAX_SPEED_M_S, DEFAULT_SOLVER_SUBSTEPS, MAX_SUBSTEP_CONTACT_PERIODS,
     PAPER_POISSON_RATIO, PAPER_YOUNG_MODULUS_PA, REFERENCE_IMPACT_SPEED_M_S,
@@ -63,3 +66,6 @@ pub use profile::STAGE_TIMES_ENABLED;
 pub use screening::{ClassTally, ScreeningCounter, ScreeningSummary};
 pub use spawn::{MAX_TRIES, SpawnedParticle, class_counts, spawn_particles, sphere_volume};
 pub use tray::{DEFAULT_AMPLITUDE_M, DEFAULT_DT_S, DEFAULT_OMEGA_RAD_S, Tray, TrayConfig};
+pub use world::{
+    SteadyTiming, TRAY_CHANNELS, TrayRun, TraySection, process_cpu_s, run_tray, tray_sample,
+};

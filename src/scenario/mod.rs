@@ -70,6 +70,10 @@ pub struct Scenario {
     /// The panel identification rig (`flipflow identify`), if the world is one.
     #[serde(default)]
     pub identify: Option<IdentifyConfig>,
+    /// A bare vibrated tray under the particles (`crate::dem::TraySection`), if the
+    /// world is one: `flipflow run` runs it instead of the frames.
+    #[serde(default)]
+    pub tray: Option<crate::dem::TraySection>,
     /// The file this scenario was read from, for error messages (not serialised).
     #[serde(skip)]
     pub source: Option<PathBuf>,
@@ -91,6 +95,7 @@ impl Default for Scenario {
             particles: Default::default(),
             panel_chain: None,
             identify: None,
+            tray: None,
             source: None,
         }
     }
@@ -168,6 +173,9 @@ impl Scenario {
         }
         if let Some(i) = &self.identify {
             i.validate(&v)?;
+        }
+        if let Some(t) = &self.tray {
+            t.validate(&v)?;
         }
         Ok(())
     }

@@ -20,6 +20,7 @@ mod dem_friction;
 mod dem_restitution;
 mod dem_screening;
 mod dem_spawn;
+mod dem_tray_world;
 mod fit_cli_args;
 mod fit_cli_run;
 mod fuzz_material_csv;
