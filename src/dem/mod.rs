@@ -37,6 +37,7 @@ mod observables;
 mod params;
 mod profile;
 mod screening;
+mod slabs;
 mod spawn;
 mod tray;
 mod world;
@@ -66,6 +67,8 @@ pub use profile::STAGE_TIMES_ENABLED;
 pub use screening::{ClassTally, ScreeningCounter, ScreeningSummary};
 pub use spawn::{MAX_TRIES, SpawnedParticle, class_counts, spawn_particles, sphere_volume};
 pub use tray::{DEFAULT_AMPLITUDE_M, DEFAULT_DT_S, DEFAULT_OMEGA_RAD_S, Tray, TrayConfig};
+pub use slabs::{SlabTray, default_halo_m};
 pub use world::{
-    SteadyTiming, TRAY_CHANNELS, TrayRun, TraySection, process_cpu_s, run_tray, tray_sample,
+    SteadyTiming, TRAY_CHANNELS, TrayRun, TraySection, VibratedBed, process_cpu_s, run_tray,
+    tray_sample, vibrated_bed,
 };

@@ -131,6 +131,94 @@ impl TrayConfig {
         Ok(())
     }
 
+    /// `particles` with their spawn footprint replaced by this deck's (just above the
+    /// deck's highest position).
+    pub fn spawn_particles_config(&self, particles: &ParticlesConfig) -> ParticlesConfig {
+        let mut p = particles.clone();
+        let (hl, hw) = (0.5 * self.length_m, 0.5 * self.width_m);
+        p.spawn.x_m = [-hl, hl];
+        p.spawn.z_m = [-hw, hw];
+        p.spawn.y_bottom_m = self.amplitude_m + p.spawn.gap_m;
+        p
+    }
+
+    /// An empty world with the particles' integration parameters (and this tray's
+    /// length unit, if set) holding the tray: the deck (solid or apertured), side
+    /// baffles and end walls on one kinematic body, whose handle is returned.
+    pub fn world(
+        &self,
+        particles: &ParticlesConfig,
+    ) -> Result<(PhysicsWorld, RigidBodyHandle), DemError> {
+        let config = self;
+        let (hl, hw) = (0.5 * config.length_m, 0.5 * config.width_m);
+        let mut ip = particle_integration_parameters(
+            config.dt_s,
+            particles.min_radius_m(),
+            DEFAULT_MAX_SPEED_M_S,
+        );
+        if let Some(l) = config.length_unit_m {
+            ip.normalized_max_linear_velocity = DEFAULT_MAX_SPEED_M_S / l;
+            ip.length_unit = l;
+        }
+        let mut world = PhysicsWorld {
+            gravity: Vector::new(0.0, -crate::constants::GRAVITY_M_S2, 0.0),
+            integration_parameters: ip,
+            ..PhysicsWorld::default()
+        };
+        let table = particles.material_table();
+        let deck = world.insert_body(RigidBodyBuilder::kinematic_position_based());
+        let t = config.thickness_m;
+        let plate = match config.apertures {
+            Some((aperture_m, pitch_m)) => AperturePlate {
+                length_m: config.length_m,
+                width_m: config.width_m,
+                thickness_m: t,
+                aperture_m,
+                pitch_m,
+            }
+            .shape()
+            .map(ColliderBuilder::new)?,
+            None => ColliderBuilder::cuboid(hl, 0.5 * t, hw),
+        };
+        // The deck's top face is at y = 0 in the body frame.
+        let plate = plate.translation(Vector::new(0.0, -0.5 * t, 0.0));
+        world.insert_collider(table.collider(plate, MaterialTag::Panel, 0), Some(deck));
+        for (i, b) in side_baffles(config.length_m, hw, -t, WALL_HEIGHT_M, WALL_THICKNESS_M)
+            .into_iter()
+            .enumerate()
+        {
+            world.insert_collider(table.collider(b, MaterialTag::Baffle, i as u64), Some(deck));
+        }
+        for side in [-1.0, 1.0] {
+            let wall = ColliderBuilder::cuboid(
+                0.5 * WALL_THICKNESS_M,
+                0.5 * WALL_HEIGHT_M,
+                hw + WALL_THICKNESS_M,
+            )
+            .translation(Vector::new(
+                side * (hl + 0.5 * WALL_THICKNESS_M),
+                0.5 * WALL_HEIGHT_M - t,
+                0.0,
+            ));
+            world.insert_collider(table.collider(wall, MaterialTag::Other, 0), Some(deck));
+        }
+        Ok((world, deck))
+    }
+
+    /// The divergence watchdog's world of this tray: centred on the deck, as large as
+    /// the tray plus the farthest a particle under the velocity cap can be thrown.
+    pub fn watchdog_world(&self) -> watchdog::World {
+        watchdog::World {
+            origin_m: [0.0; 3],
+            radius_m: watchdog::particle_world_radius_m(
+                self.length_m.max(self.width_m),
+                DEFAULT_MAX_SPEED_M_S,
+                crate::constants::GRAVITY_M_S2,
+            ),
+            floor_y_m: -self.amplitude_m - self.thickness_m - WALL_HEIGHT_M,
+        }
+    }
+
     /// The paper's 328 × 150 mm deck scaled by `√(count / 800)` in both directions, so
     /// `count` particles make a bed as deep as 800 on the paper's panel.
     pub fn for_count(count: usize) -> Self {
@@ -169,59 +257,9 @@ impl Tray {
         seed: u64,
     ) -> Result<Self, DemError> {
         config.validate(particles)?;
-        let mut p = particles.clone();
-        let (hl, hw) = (0.5 * config.length_m, 0.5 * config.width_m);
-        p.spawn.x_m = [-hl, hl];
-        p.spawn.z_m = [-hw, hw];
-        p.spawn.y_bottom_m = config.amplitude_m + p.spawn.gap_m;
-        let mut ip =
-            particle_integration_parameters(config.dt_s, p.min_radius_m(), DEFAULT_MAX_SPEED_M_S);
-        if let Some(l) = config.length_unit_m {
-            ip.normalized_max_linear_velocity = DEFAULT_MAX_SPEED_M_S / l;
-            ip.length_unit = l;
-        }
-        let mut world = PhysicsWorld {
-            gravity: Vector::new(0.0, -crate::constants::GRAVITY_M_S2, 0.0),
-            integration_parameters: ip,
-            ..PhysicsWorld::default()
-        };
-        let table = p.material_table();
-        let deck = world.insert_body(RigidBodyBuilder::kinematic_position_based());
-        let t = config.thickness_m;
-        let plate = match config.apertures {
-            Some((aperture_m, pitch_m)) => AperturePlate {
-                length_m: config.length_m,
-                width_m: config.width_m,
-                thickness_m: t,
-                aperture_m,
-                pitch_m,
-            }
-            .shape()
-            .map(ColliderBuilder::new)?,
-            None => ColliderBuilder::cuboid(hl, 0.5 * t, hw),
-        };
-        // The deck's top face is at y = 0 in the body frame.
-        let plate = plate.translation(Vector::new(0.0, -0.5 * t, 0.0));
-        world.insert_collider(table.collider(plate, MaterialTag::Panel, 0), Some(deck));
-        for (i, b) in side_baffles(config.length_m, hw, -t, WALL_HEIGHT_M, WALL_THICKNESS_M)
-            .into_iter()
-            .enumerate()
-        {
-            world.insert_collider(table.collider(b, MaterialTag::Baffle, i as u64), Some(deck));
-        }
-        for side in [-1.0, 1.0] {
-            let wall = ColliderBuilder::cuboid(
-                0.5 * WALL_THICKNESS_M,
-                0.5 * WALL_HEIGHT_M,
-                hw + WALL_THICKNESS_M,
-            )
-            .translation(Vector::new(
-                side * (hl + 0.5 * WALL_THICKNESS_M),
-                0.5 * WALL_HEIGHT_M - t,
-                0.0,
-            ));
-            world.insert_collider(table.collider(wall, MaterialTag::Other, 0), Some(deck));
-        }
+        let p = config.spawn_particles_config(particles);
+        let (mut world, deck) = config.world(&p)?;
+        let hl = 0.5 * config.length_m;
         let bed = ParticleBed::insert(&mut world, &p, seed)?;
         let radii: Vec<f64> = p.size_classes.iter().map(|c| c.radius_m).collect();
         let screening = ScreeningCounter::new(&radii, bed.classes(), p.cut_size_m, [-hl, hl]);

@@ -16,8 +16,8 @@ use serde::{Deserialize, Serialize};
 
 use super::observables::{BedObservables, bed_observables};
 use super::{
-    DEFAULT_AMPLITUDE_M, DEFAULT_DT_S, DEFAULT_OMEGA_RAD_S, DemError, ParticlesConfig, Tray,
-    TrayConfig,
+    DEFAULT_AMPLITUDE_M, DEFAULT_DT_S, DEFAULT_OMEGA_RAD_S, DemError, ParticlesConfig, SlabTray,
+    Tray, TrayConfig,
 };
 use crate::engine::RunEnd;
 use crate::trace::Trace;
@@ -56,6 +56,12 @@ pub struct TraySection {
     /// Start of steady vibration, s after the deck starts moving: the observables and
     /// the CPU time per particle-step are taken from here on.
     pub steady_from_s: f64,
+    /// Slabs the deck is cut into along x, one rapier world each, stepped in parallel
+    /// (`crate::dem::SlabTray`); 1: one world, the plain [`Tray`].
+    pub slabs: usize,
+    /// Width of the ghost band on each side of a slab, m; `None`: two largest
+    /// particle diameters.
+    pub halo_m: Option<f64>,
 }
 
 impl Default for TraySection {
@@ -70,6 +76,8 @@ impl Default for TraySection {
             settle_dt_s: super::bench::SETTLE_DT_S,
             sample_rate_hz: 1000.0,
             steady_from_s: 1.0,
+            slabs: 1,
+            halo_m: None,
         }
     }
 }
@@ -110,6 +118,12 @@ impl TraySection {
                 positive(f, x)?;
             }
         }
+        if let Some(h) = self.halo_m {
+            positive("tray.halo_m", h)?;
+        }
+        if self.slabs == 0 {
+            return Err(v("tray.slabs", 0.0, "give at least one slab (1: one world)"));
+        }
         positive("tray.omega_rad_s", self.omega_rad_s)?;
         positive("tray.dt_s", self.dt_s)?;
         positive("tray.settle_dt_s", self.settle_dt_s)?;
@@ -149,8 +163,94 @@ pub fn tray_sample(tray: &Tray) -> [f64; 4] {
     }
     let deck = tray.deck_y_m(tray.time_s());
     let com = if m_sum > 0.0 { my / m_sum } else { deck };
-    let n = tray.bed.len().max(1) as f64;
+    let n = tray.particles().max(1) as f64;
     [deck, com, com - deck, ke / n]
+}
+
+/// A vibrated tray that [`run_tray`] steps: one world ([`Tray`]) or slabs
+/// ([`SlabTray`]).
+pub trait VibratedBed {
+    /// Let the bed fall onto the still deck for `duration_s` at `dt_s`.
+    fn settle(&mut self, duration_s: f64, dt_s: f64) -> f64;
+    /// One step of the vibrated run.
+    fn step(&mut self);
+    /// Simulated time since the deck started moving, s.
+    fn time_s(&self) -> f64;
+    /// One row of [`TRAY_CHANNELS`].
+    fn sample(&self) -> [f64; 4];
+    /// The watchdog's finding, if it stopped the bed.
+    fn divergence(&self) -> Option<&crate::watchdog::Divergence>;
+    /// Number of particles.
+    fn particles(&self) -> usize;
+}
+
+impl VibratedBed for Tray {
+    fn settle(&mut self, duration_s: f64, dt_s: f64) -> f64 {
+        Tray::settle(self, duration_s, dt_s)
+    }
+    fn step(&mut self) {
+        Tray::step(self)
+    }
+    fn time_s(&self) -> f64 {
+        Tray::time_s(self)
+    }
+    fn sample(&self) -> [f64; 4] {
+        tray_sample(self)
+    }
+    fn divergence(&self) -> Option<&crate::watchdog::Divergence> {
+        Tray::divergence(self)
+    }
+    fn particles(&self) -> usize {
+        self.bed.len()
+    }
+}
+
+impl VibratedBed for SlabTray {
+    fn settle(&mut self, duration_s: f64, dt_s: f64) -> f64 {
+        SlabTray::settle(self, duration_s, dt_s)
+    }
+    fn step(&mut self) {
+        SlabTray::step(self)
+    }
+    fn time_s(&self) -> f64 {
+        SlabTray::time_s(self)
+    }
+    fn sample(&self) -> [f64; 4] {
+        let (mut m_sum, mut my, mut ke) = (0.0, 0.0, 0.0);
+        for ((m, p, v, w), sp) in self.owned_states().into_iter().zip(&self.spawned) {
+            let sq = |a: [f64; 3]| a[0] * a[0] + a[1] * a[1] + a[2] * a[2];
+            m_sum += m;
+            my += m * p[1];
+            ke += 0.5 * m * sq(v) + 0.5 * 0.4 * m * sp.radius_m * sp.radius_m * sq(w);
+        }
+        let deck = self.deck_y_m(self.time_s());
+        let com = if m_sum > 0.0 { my / m_sum } else { deck };
+        [deck, com, com - deck, ke / self.len().max(1) as f64]
+    }
+    fn divergence(&self) -> Option<&crate::watchdog::Divergence> {
+        SlabTray::divergence(self)
+    }
+    fn particles(&self) -> usize {
+        self.len()
+    }
+}
+
+/// The bed of `section` under `particles` with `seed`: a [`Tray`] with one slab, a
+/// [`SlabTray`] with more.
+pub fn vibrated_bed(
+    section: &TraySection,
+    particles: &ParticlesConfig,
+    seed: u64,
+) -> Result<Box<dyn VibratedBed>, DemError> {
+    let config = section.tray_config(particles);
+    Ok(if section.slabs <= 1 {
+        Box::new(Tray::new(particles, &config, seed)?)
+    } else {
+        let halo = section
+            .halo_m
+            .unwrap_or_else(|| super::slabs::default_halo_m(particles));
+        Box::new(SlabTray::new(particles, &config, seed, section.slabs, halo)?)
+    })
 }
 
 /// A finished (or stopped) tray run.
@@ -197,8 +297,7 @@ pub fn run_tray(
     observe: &mut dyn FnMut(u64),
 ) -> Result<TrayRun, DemError> {
     let started = Instant::now();
-    let config = section.tray_config(particles);
-    let mut tray = Tray::new(particles, &config, seed)?;
+    let mut tray = vibrated_bed(section, particles, seed)?;
     if section.settle_s > 0.0 {
         tray.settle(section.settle_s, section.settle_dt_s);
     }
@@ -207,7 +306,7 @@ pub fn run_tray(
     let every = section.sample_every();
     let steady_step = (section.steady_from_s / section.dt_s).round() as u64;
     let mut trace = Trace::new(&TRAY_CHANNELS);
-    trace.push(0.0, &tray_sample(&tray));
+    trace.push(0.0, &tray.sample());
     let mut end = RunEnd::Completed;
     let mut clock: Option<(f64, Instant, u64)> = None;
     let mut done = 0;
@@ -226,7 +325,7 @@ pub fn run_tray(
             break;
         }
         if done.is_multiple_of(every) {
-            trace.push(tray.time_s(), &tray_sample(&tray));
+            trace.push(tray.time_s(), &tray.sample());
         }
         observe(done);
     }
@@ -237,7 +336,7 @@ pub fn run_tray(
             let sim = n as f64 * section.dt_s;
             SteadyTiming {
                 steps: n,
-                cpu_per_particle_step_us: cpu / (n as f64 * tray.bed.len().max(1) as f64) * 1e6,
+                cpu_per_particle_step_us: cpu / (n as f64 * tray.particles().max(1) as f64) * 1e6,
                 cpu_per_sim_s: cpu / sim,
                 wall_per_sim_s: wall0.elapsed().as_secs_f64() / sim,
             }
@@ -257,7 +356,7 @@ pub fn run_tray(
     Ok(TrayRun {
         end,
         steps: done,
-        particles: tray.bed.len(),
+        particles: tray.particles(),
         trace,
         steady,
         timing,

@@ -19,6 +19,7 @@ mod dem_determinism;
 mod dem_friction;
 mod dem_restitution;
 mod dem_screening;
+mod dem_slabs;
 mod dem_spawn;
 mod dem_tray_world;
 mod fit_cli_args;
