@@ -422,3 +422,33 @@ pub fn steady_figures(counts: &[usize]) -> Vec<Figure> {
     }
     out
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The steady benchmark times the steps after the first second (four periods) at
+    /// each count and relates each count's cost to the first's.
+    #[test]
+    fn steady_figures_time_four_periods_after_the_first_second() {
+        let section = crate::dem::TraySection::default();
+        let r = steady_run(60, &section);
+        let t = r.timing.expect("timed");
+        let period_steps = std::f64::consts::TAU / section.omega_rad_s / section.dt_s;
+        assert_eq!(t.steps, (STEADY_PERIODS * period_steps).round() as u64);
+        assert_eq!(
+            r.steps,
+            t.steps + (section.steady_from_s / section.dt_s) as u64
+        );
+        assert!(t.cpu_per_particle_step_us > 0.0);
+        let f = steady_figures(&[60, 90]);
+        let ratio: Vec<f64> = f
+            .iter()
+            .filter(|x| x.name.ends_with("over the first count's"))
+            .map(|x| x.value)
+            .collect();
+        assert_eq!(ratio.len(), 2);
+        assert_eq!(ratio[0], 1.0);
+        assert!(ratio[1] > 0.0);
+    }
+}

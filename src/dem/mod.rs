@@ -65,9 +65,9 @@ pub use params::{
 };
 pub use profile::STAGE_TIMES_ENABLED;
 pub use screening::{ClassTally, ScreeningCounter, ScreeningSummary};
+pub use slabs::{OwnedState, SlabTray, default_halo_m};
 pub use spawn::{MAX_TRIES, SpawnedParticle, class_counts, spawn_particles, sphere_volume};
 pub use tray::{DEFAULT_AMPLITUDE_M, DEFAULT_DT_S, DEFAULT_OMEGA_RAD_S, Tray, TrayConfig};
-pub use slabs::{SlabTray, default_halo_m};
 pub use world::{
     SteadyTiming, TRAY_CHANNELS, TrayRun, TraySection, VibratedBed, process_cpu_s, run_tray,
     tray_sample, vibrated_bed,

@@ -39,9 +39,7 @@ use rayon::prelude::*;
 
 use super::params::particle_body;
 use super::spawn::{SpawnedParticle, spawn_particles};
-use super::{
-    DemError, MaterialTable, MaterialTag, PairwiseMaterials, ParticlesConfig, TrayConfig,
-};
+use super::{DemError, MaterialTable, MaterialTag, PairwiseMaterials, ParticlesConfig, TrayConfig};
 use crate::watchdog::{self, Divergence};
 
 /// One slab: its world, its deck body, and the copy of every particle present in it.
@@ -71,6 +69,10 @@ struct State {
     linvel: Vector,
     angvel: rapier3d_f64::prelude::AngVector,
 }
+
+/// A particle's owned body: mass kg, centre m, linear velocity m/s, angular velocity
+/// rad/s.
+pub type OwnedState = (f64, [f64; 3], [f64; 3], [f64; 3]);
 
 /// The tray's particles in `K` slab worlds along the deck (see the module docs).
 pub struct SlabTray {
@@ -416,7 +418,7 @@ impl SlabTray {
     }
 
     /// Each particle's owned body: (mass, centre, linear velocity, angular velocity).
-    pub fn owned_states(&self) -> Vec<(f64, [f64; 3], [f64; 3], [f64; 3])> {
+    pub fn owned_states(&self) -> Vec<OwnedState> {
         (0..self.len())
             .map(|i| {
                 let s = &self.slabs[self.owner[i]];

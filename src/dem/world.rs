@@ -122,7 +122,11 @@ impl TraySection {
             positive("tray.halo_m", h)?;
         }
         if self.slabs == 0 {
-            return Err(v("tray.slabs", 0.0, "give at least one slab (1: one world)"));
+            return Err(v(
+                "tray.slabs",
+                0.0,
+                "give at least one slab (1: one world)",
+            ));
         }
         positive("tray.omega_rad_s", self.omega_rad_s)?;
         positive("tray.dt_s", self.dt_s)?;
@@ -249,7 +253,13 @@ pub fn vibrated_bed(
         let halo = section
             .halo_m
             .unwrap_or_else(|| super::slabs::default_halo_m(particles));
-        Box::new(SlabTray::new(particles, &config, seed, section.slabs, halo)?)
+        Box::new(SlabTray::new(
+            particles,
+            &config,
+            seed,
+            section.slabs,
+            halo,
+        )?)
     })
 }
 
