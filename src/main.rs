@@ -35,6 +35,8 @@ enum Command {
     Compare(flipflow::cli::compare::CompareArgs),
     /// Identify the panel + particles as a Kelvin–Voigt element (§3.3–3.4, Figs. 8–9).
     Identify(flipflow::cli::identify::IdentifyArgs),
+    /// Merge the shards of one study (`--shard I/N` runs) into a single run's files.
+    Merge(flipflow::cli::merge::MergeArgs),
 }
 
 fn main() {
@@ -57,6 +59,7 @@ fn main() {
         Command::Run(a) => flipflow::cli::run::run(a),
         Command::Compare(a) => flipflow::cli::compare::run(a),
         Command::Identify(a) => flipflow::cli::identify::run(a),
+        Command::Merge(a) => flipflow::cli::merge::run(a),
     };
     if let Err(e) = result {
         // A run that stopped early (signal, divergence) exits with its own status.

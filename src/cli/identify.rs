@@ -11,6 +11,12 @@
 //! (and the traces of every run that started, up to its last step), the summary says
 //! `complete: false`, and the command exits with 130 / 143. A run the divergence
 //! watchdog stops ends the identification the same way, with exit status 3.
+//!
+//! `--shard I/N` (or `--shard auto` in a job array, [`super::shard`]) runs every N-th
+//! rig run (particle counts × replicates, in [`panel::identify::jobs`] order) into
+//! `OUT/shard-I-of-N/`: the traces of the counts' first replicates it ran and
+//! `shard.json` with every run's figures. `flipflow merge OUT` fits the runs of all
+//! shards and writes the files of a single run ([`merge`]).
 
 use std::path::PathBuf;
 
@@ -20,10 +26,15 @@ use clap::Args;
 use super::common::{ScenarioArgs, check_budget, out_dir, print_json};
 use super::ending;
 use super::progress::Reporter;
+use super::shard::{self, Manifest};
 use super::signals;
+use crate::analysis::hysteresis::HysteresisSummary;
 use crate::engine::RunEnd;
+use crate::panel::rig::RigRun;
 use crate::panel::{self, EndForce, Identification, IdentifyControl};
 use crate::plot::{Chart, Series, save_png, save_png_grid};
+use crate::scenario::Scenario;
+use crate::trace::Trace;
 
 /// Arguments of `flipflow identify`.
 #[derive(Debug, Args)]
@@ -62,6 +73,96 @@ pub struct IdentifyArgs {
     /// disk ones); `--force` is the end force here.
     #[arg(long)]
     force_run: bool,
+    /// Run only shard I of N of the rig runs (counts × replicates; run k is shard
+    /// k mod N's) into OUT/shard-I-of-N/, for job arrays; `auto` takes the
+    /// scheduler's array index. `flipflow merge OUT` makes the identification.
+    #[arg(long, value_name = "I/N|auto")]
+    shard: Option<String>,
+}
+
+/// The loop figures of one run, as a shard keeps them.
+#[derive(serde::Serialize, serde::Deserialize)]
+struct LoopRecord {
+    stiffness_n_per_m: f64,
+    loss_factor: f64,
+    loss_angle_deg: f64,
+    loop_stiffness_n_per_m: Vec<f64>,
+    loop_energy_j: Vec<f64>,
+}
+
+impl LoopRecord {
+    fn of(h: &HysteresisSummary) -> Self {
+        Self {
+            stiffness_n_per_m: h.stiffness_n_per_m,
+            loss_factor: h.loss_factor,
+            loss_angle_deg: h.loss_angle_deg,
+            loop_stiffness_n_per_m: h.loop_stiffness_n_per_m.clone(),
+            loop_energy_j: h.loop_energy_j.clone(),
+        }
+    }
+
+    fn summary(self) -> HysteresisSummary {
+        HysteresisSummary {
+            stiffness_n_per_m: self.stiffness_n_per_m,
+            loss_factor: self.loss_factor,
+            loss_angle_deg: self.loss_angle_deg,
+            loop_stiffness_n_per_m: self.loop_stiffness_n_per_m,
+            loop_energy_j: self.loop_energy_j,
+        }
+    }
+}
+
+/// One rig run of a shard (everything of [`RigRun`] but the trace, which a shard
+/// writes as `identify_trace_N.csv` for the first replicate of a count).
+#[derive(serde::Serialize, serde::Deserialize)]
+struct RunRecord {
+    /// Index of the run in the study's job list.
+    job: usize,
+    particles: usize,
+    seed: u64,
+    panel_mass_kg: f64,
+    particle_mass_kg: f64,
+    summary: LoopRecord,
+    transfer_summary: LoopRecord,
+    steady_range: (usize, usize),
+    mean_tension_n: f64,
+    particles_lost: usize,
+    particles_below_panel: usize,
+    steps: u64,
+    wall_s: f64,
+}
+
+/// What an identification shard's manifest holds for [`merge`].
+#[derive(serde::Serialize, serde::Deserialize)]
+struct ShardData {
+    /// The resolved scenario (RON), `identify.replicates` set.
+    scenario_ron: String,
+    origin: String,
+    counts: Vec<usize>,
+    degree: usize,
+    force: EndForce,
+    connected_mass_kg: Option<f64>,
+    recommend_for: Option<usize>,
+    /// This shard's runs that completed.
+    runs: Vec<RunRecord>,
+}
+
+/// The job indices that start a count (its first replicate: the run whose trace is
+/// kept).
+fn first_jobs(counts: &[usize], replicates: u32) -> Vec<usize> {
+    let mut k = 0;
+    counts
+        .iter()
+        .map(|&n| {
+            let first = k;
+            k += if n == 0 {
+                1
+            } else {
+                replicates.max(1) as usize
+            };
+            first
+        })
+        .collect()
 }
 
 #[derive(serde::Serialize)]
@@ -120,6 +221,11 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
     let mut estimate = crate::budget::identify_runs(&s, &cfg, &counts, threads);
     estimate.force_flag = "--force-run";
     check_budget(&estimate, args.force_run, Some(dir.as_path()))?;
+    if let Some(sh) = shard::resolve(args.shard.as_deref())? {
+        let mut resolved = s.clone();
+        resolved.identify = Some(cfg.clone());
+        return run_shard(&args, &resolved, sh, &counts, &dir);
+    }
     let stop = signals::install()?;
     let progress = Reporter::count("identify", estimate.steps_total, "rig steps");
     progress.announce(&estimate);
@@ -268,6 +374,223 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
         println!("wrote {f}");
     }
     ending::conclude(&id.end, &what, at_s)
+}
+
+/// Shard `sh` of the identification of `s` (its `identify` block final): run its
+/// jobs, write their traces and the manifest into `dir/shard-I-of-N/`.
+fn run_shard(
+    args: &IdentifyArgs,
+    s: &Scenario,
+    sh: shard::Shard,
+    counts: &[usize],
+    dir: &std::path::Path,
+) -> anyhow::Result<()> {
+    let origin = s.origin();
+    let cfg = s.identify.clone().expect("checked by run");
+    let pc = s.panel_chain.clone().unwrap_or_default();
+    let scenario_ron = s.to_ron();
+    let study = shard::study_id(
+        "identify",
+        &[
+            format!("{counts:?}"),
+            format!("{} {:?}", args.degree, args.force),
+            format!("{:?}", args.connected_mass_kg.map(f64::to_bits)),
+            format!("{:?}", args.recommend_for),
+            scenario_ron.clone(),
+        ],
+    );
+    if let Some(done) = shard::already_complete(dir, sh, &study) {
+        println!(
+            "shard {sh} of this identification is already complete ({}); skipped (remove its folder to run it again)",
+            done.display()
+        );
+        return Ok(());
+    }
+    let all_jobs = panel::identify::jobs(counts, cfg.replicates, s.seed);
+    let mine = sh.items(all_jobs.len());
+    let jobs: Vec<(usize, u64)> = mine.iter().map(|&k| all_jobs[k]).collect();
+    let stop = signals::install()?;
+    let steps = panel::identify::steps_per_run(&cfg).saturating_mul(jobs.len() as u64);
+    let progress = Reporter::count("identify", steps, "rig steps");
+    let on_steps = |n: u64| progress.inc(n);
+    let runs = panel::identify::run_jobs(
+        &pc,
+        &cfg,
+        &s.particles,
+        &jobs,
+        &|_| {},
+        IdentifyControl {
+            stop: Some(stop),
+            on_steps: Some(&on_steps),
+        },
+    );
+    progress.finish();
+    let runs = runs.with_context(|| format!("{origin}: building the identification rig"))?;
+    let out = sh.dir(dir);
+    std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
+    let firsts = first_jobs(counts, cfg.replicates);
+    let mut records = Vec::new();
+    let mut files = Vec::new();
+    let mut end = RunEnd::Completed;
+    for (&k, run) in mine.iter().zip(&runs) {
+        let Some(run) = run else {
+            if end == RunEnd::Completed {
+                end = RunEnd::Interrupted;
+            }
+            continue;
+        };
+        if firsts.contains(&k) {
+            let path = out.join(format!("identify_trace_{}.csv", run.particles));
+            run.trace
+                .write_csv(&path)
+                .with_context(|| format!("writing {}", path.display()))?;
+            files.push(path.display().to_string());
+        }
+        match &run.end {
+            RunEnd::Completed => records.push(RunRecord {
+                job: k,
+                particles: run.particles,
+                seed: all_jobs[k].1,
+                panel_mass_kg: run.panel_mass_kg,
+                particle_mass_kg: run.particle_mass_kg,
+                summary: LoopRecord::of(&run.summary),
+                transfer_summary: LoopRecord::of(&run.transfer_summary),
+                steady_range: run.steady_range,
+                mean_tension_n: run.mean_tension_n,
+                particles_lost: run.particles_lost,
+                particles_below_panel: run.particles_below_panel,
+                steps: run.steps,
+                wall_s: run.wall_s,
+            }),
+            RunEnd::Diverged(_) => end = run.end.clone(),
+            RunEnd::Interrupted => {
+                if end == RunEnd::Completed {
+                    end = RunEnd::Interrupted;
+                }
+            }
+        }
+    }
+    let what = format!("flipflow identify {origin}");
+    let manifest = Manifest {
+        format: shard::FORMAT.into(),
+        command: "identify".into(),
+        study,
+        what: what.clone(),
+        shard: sh,
+        items: all_jobs.len(),
+        complete: end.is_complete(),
+        end: end.label().into(),
+        data: serde_json::to_value(ShardData {
+            scenario_ron,
+            origin: origin.clone(),
+            counts: counts.to_vec(),
+            degree: args.degree,
+            force: args.force,
+            connected_mass_kg: args.connected_mass_kg,
+            recommend_for: args.recommend_for,
+            runs: records,
+        })?,
+    }
+    .write(&out)?;
+    println!(
+        "{origin}: shard {sh}: {} of the study's {} rig runs",
+        mine.len(),
+        all_jobs.len()
+    );
+    for f in &files {
+        println!("wrote {f}");
+    }
+    println!("wrote {}", manifest.display());
+    let at_s = runs
+        .iter()
+        .flatten()
+        .map(|r| r.steps as f64 * cfg.dt_s)
+        .fold(0.0, f64::max);
+    ending::conclude(&end, &what, at_s)
+}
+
+/// `flipflow merge` of identification shards (`found`: complete, one study, in shard
+/// order): the fits of every shard's runs, and `identify.csv`, the traces and the
+/// figures a single run writes, into `out`.
+pub fn merge(found: &[shard::Found], out: &std::path::Path) -> anyhow::Result<Vec<PathBuf>> {
+    let first = &found[0];
+    let d0: ShardData = first.manifest.data(&first.path())?;
+    let s = Scenario::from_ron_str(&d0.scenario_ron, &first.path().display().to_string())?;
+    let cfg = s.identify.clone().ok_or_else(|| {
+        anyhow::anyhow!(
+            "{}: the scenario has no identify block; re-run the shard",
+            first.path().display()
+        )
+    })?;
+    let pc = s.panel_chain.clone().unwrap_or_default();
+    let jobs = panel::identify::jobs(&d0.counts, cfg.replicates, s.seed);
+    let firsts = first_jobs(&d0.counts, cfg.replicates);
+    let mut all: Vec<Option<RigRun>> = vec![None; jobs.len()];
+    for f in found {
+        let d: ShardData = f.manifest.data(&f.path())?;
+        for r in d.runs {
+            if r.job >= jobs.len() || jobs[r.job] != (r.particles, r.seed) || all[r.job].is_some() {
+                bail!(
+                    "{}: run {} (n = {}, seed {}) is not one of the study's; re-run the shard",
+                    f.path().display(),
+                    r.job,
+                    r.particles,
+                    r.seed
+                );
+            }
+            let trace = if firsts.contains(&r.job) {
+                let path = f.dir.join(format!("identify_trace_{}.csv", r.particles));
+                Trace::read_csv(&path)
+                    .with_context(|| format!("{}: re-run the shard", path.display()))?
+            } else {
+                Trace::default()
+            };
+            all[r.job] = Some(RigRun {
+                particles: r.particles,
+                panel_mass_kg: r.panel_mass_kg,
+                particle_mass_kg: r.particle_mass_kg,
+                summary: r.summary.summary(),
+                transfer_summary: r.transfer_summary.summary(),
+                trace,
+                steady_range: r.steady_range,
+                mean_tension_n: r.mean_tension_n,
+                particles_lost: r.particles_lost,
+                particles_below_panel: r.particles_below_panel,
+                steps: r.steps,
+                wall_s: r.wall_s,
+                end: RunEnd::Completed,
+            });
+        }
+    }
+    if let Some(k) = all.iter().position(|r| r.is_none()) {
+        let owner = found[k % found.len()].path();
+        bail!(
+            "{}: run {k} (n = {}, seed {}) is missing from its shard; re-run the shard",
+            owner.display(),
+            jobs[k].0,
+            jobs[k].1
+        );
+    }
+    let id = panel::identify::assemble(
+        &pc,
+        &cfg,
+        &d0.counts,
+        all,
+        d0.degree,
+        d0.force,
+        d0.connected_mass_kg,
+    );
+    let files = write_outputs(&id, out)?;
+    let rec = id.recommend(d0.recommend_for);
+    println!(
+        "{}: k_ez(n) = {}; for n = {}: --set machine.panel.stiffness_n_per_m={:.1} --set machine.panel.damping_n_s_per_m={:.2}",
+        d0.origin,
+        id.stiffness_fit.describe("N/m"),
+        rec.particles,
+        rec.stiffness_n_per_m,
+        rec.damping_n_s_per_m
+    );
+    Ok(files.into_iter().map(PathBuf::from).collect())
 }
 
 /// One row of `identify.csv` (the chosen force's figures first, then both forces').

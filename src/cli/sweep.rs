@@ -7,6 +7,12 @@
 //! for a big sweep that is meant). SIGINT and SIGTERM skip the points not yet done:
 //! the CSV and chart hold the points that completed, the command says the sweep is
 //! incomplete and exits with 130 / 143.
+//!
+//! `--shard I/N` (or `--shard auto` in a job array, [`super::shard`]) runs every N-th
+//! point of every curve into `OUT/shard-I-of-N/` (its own `sweep.csv`, `sweep.png`,
+//! and `shard.json` last); `flipflow merge OUT` puts the shards together into the
+//! `sweep.csv` and `sweep.png` of the whole sweep ([`merge`]). A shard already
+//! complete for the same study is skipped.
 
 use std::path::PathBuf;
 
@@ -15,6 +21,7 @@ use clap::Args;
 
 use super::common::{ScenarioArgs, check_budget, out_dir, print_json};
 use super::progress::Reporter;
+use super::shard::{self, Manifest, Shard};
 use super::signals;
 use crate::lumped::sweep::{SweepPoint, sweep_with};
 use crate::numeric::linspace;
@@ -22,9 +29,9 @@ use crate::output::write_csv;
 use crate::plot::{Chart, Series, save_png_grid};
 
 /// One row of `sweep.csv`.
-#[derive(serde::Serialize)]
-struct SweepRow<'a> {
-    curve: &'a str,
+#[derive(Debug, Clone, serde::Serialize, serde::Deserialize)]
+struct SweepRow {
+    curve: String,
     omega_rad_s: f64,
     f0_n: f64,
     x1_mm: f64,
@@ -57,9 +64,11 @@ pub struct SweepArgs {
     /// Output folder (default recordings/<scenario name>/).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Run only shard I of N (points whose index modulo N is I, 0-based), for job
-    /// arrays; each shard writes sweep.shard-I-of-N.csv, and the CSVs concatenate.
-    #[arg(long, value_name = "I/N")]
+    /// Run only shard I of N (the points whose index modulo N is I, 0-based, of every
+    /// curve) into OUT/shard-I-of-N/, for job arrays; `auto` takes the scheduler's
+    /// array index (SLURM_ARRAY_TASK_ID, JOB_COMPLETION_INDEX). `flipflow merge OUT`
+    /// makes the whole sweep's files from the shards.
+    #[arg(long, value_name = "I/N|auto")]
     shard: Option<String>,
     /// Run even beyond the run-count, step and CPU-time limits (not the memory and
     /// disk ones).
@@ -69,16 +78,17 @@ pub struct SweepArgs {
 
 /// Parse I/N with 0 ≤ I < N.
 pub fn parse_shard(text: &str) -> anyhow::Result<(usize, usize)> {
-    let err = || anyhow::anyhow!("--shard {text}: expected I/N with 0 <= I < N, e.g. 0/4");
-    let (i, n) = text.split_once('/').ok_or_else(err)?;
-    let (i, n): (usize, usize) = (
-        i.trim().parse().map_err(|_| err())?,
-        n.trim().parse().map_err(|_| err())?,
-    );
-    if n == 0 || i >= n {
-        return Err(err());
-    }
-    Ok((i, n))
+    let s = Shard::parse(text, "--shard")?;
+    Ok((s.index, s.count))
+}
+
+/// What a sweep shard's manifest holds for [`merge`].
+#[derive(serde::Serialize, serde::Deserialize)]
+struct ShardData {
+    /// The curves' labels, in order.
+    labels: Vec<String>,
+    /// Points per curve in the whole sweep.
+    points: usize,
 }
 
 #[derive(serde::Serialize)]
@@ -122,9 +132,9 @@ pub fn parse_range_spec(text: &str) -> anyhow::Result<(f64, f64, usize)> {
 pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     let base = args.scenario.load()?;
     let (from, to, points) = parse_range_spec(&args.omega)?;
-    let shard = args.shard.as_deref().map(parse_shard).transpose()?;
+    let shard = shard::resolve(args.shard.as_deref())?;
     let shard_points = match shard {
-        Some((i, n)) => (points - i.min(points)).div_ceil(n),
+        Some(sh) => sh.items(points).len(),
         None => points,
     };
     // Every curve's scenario is built and validated before any simulation starts.
@@ -179,12 +189,33 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         estimate.memory_knob = estimate.runs_knob.clone();
     }
     check_budget(&estimate, args.force, Some(dir.as_path()))?;
+    // The study: the frequencies and every curve's resolved scenario.
+    let study = shard::study_id(
+        "sweep",
+        &std::iter::once(format!("{:x}:{:x}:{points}", from.to_bits(), to.to_bits()))
+            .chain(
+                curves_s
+                    .iter()
+                    .map(|(label, _, s)| format!("{label}\n{}", s.to_ron())),
+            )
+            .collect::<Vec<_>>(),
+    );
+    if let Some(sh) = shard
+        && let Some(done) = shard::already_complete(&dir, sh, &study)
+    {
+        println!(
+            "shard {sh} of this sweep is already complete ({}); skipped (remove its folder to run it again)",
+            done.display()
+        );
+        return Ok(());
+    }
+    let labels: Vec<String> = curves_s.iter().map(|(l, _, _)| l.to_string()).collect();
     let mut omegas = linspace(from, to, points);
-    if let Some((i, n)) = shard {
+    if let Some(sh) = shard {
         omegas = omegas
             .into_iter()
             .enumerate()
-            .filter(|(k, _)| k % n == i)
+            .filter(|(k, _)| sh.owns(*k))
             .map(|(_, w)| w)
             .collect();
     }
@@ -219,48 +250,28 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         });
     }
     progress.finish();
-    let csv = match shard {
-        Some((i, n)) => dir.join(format!("sweep.shard-{i}-of-{n}.csv")),
-        None => dir.join("sweep.csv"),
+    let out = match shard {
+        Some(sh) => sh.dir(&dir),
+        None => dir.clone(),
     };
-    let rows = curves.iter().flat_map(|c| {
-        c.points.iter().map(|p| SweepRow {
-            curve: &c.label,
-            omega_rad_s: p.omega_rad_s,
-            f0_n: p.f0_n,
-            x1_mm: p.x1_m * 1e3,
-            x2_mm: p.x2_m * 1e3,
-            x1_phase_lag_deg: p.x1_phase_deg,
-            x2_phase_lag_deg: p.x2_phase_deg,
-            settled: p.settled,
-            motion: p.motion.to_string(),
-            complexity: p.complexity,
+    let rows: Vec<SweepRow> = curves
+        .iter()
+        .flat_map(|c| {
+            c.points.iter().map(|p| SweepRow {
+                curve: c.label.clone(),
+                omega_rad_s: p.omega_rad_s,
+                f0_n: p.f0_n,
+                x1_mm: p.x1_m * 1e3,
+                x2_mm: p.x2_m * 1e3,
+                x1_phase_lag_deg: p.x1_phase_deg,
+                x2_phase_lag_deg: p.x2_phase_deg,
+                settled: p.settled,
+                motion: p.motion.to_string(),
+                complexity: p.complexity,
+            })
         })
-    });
-    write_csv(&csv, rows).with_context(|| format!("writing {}", csv.display()))?;
-    let mut c1 = Chart::new("x1 amplitude against ω (Fig. 13a)", "ω (rad/s)", "x1 (mm)");
-    let mut c2 = Chart::new("x2 amplitude against ω (Fig. 13b)", "ω (rad/s)", "x2 (mm)");
-    for c in &curves {
-        c1.series.push(Series::line(
-            &c.label,
-            c.points
-                .iter()
-                .map(|p| (p.omega_rad_s, p.x1_m * 1e3))
-                .collect(),
-        ));
-        c2.series.push(Series::line(
-            &c.label,
-            c.points
-                .iter()
-                .map(|p| (p.omega_rad_s, p.x2_m * 1e3))
-                .collect(),
-        ));
-    }
-    let png = match shard {
-        Some((i, n)) => dir.join(format!("sweep.shard-{i}-of-{n}.png")),
-        None => dir.join("sweep.png"),
-    };
-    save_png_grid(&[c1, c2], 2, &png, (700, 500))?;
+        .collect();
+    let (csv, png) = write_files(&out, &labels, &rows)?;
     let what = format!("flipflow sweep {}", base.origin());
     let total = omegas.len() * curves.len();
     let end = if missing > 0 {
@@ -269,6 +280,23 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
         crate::engine::RunEnd::Completed
     };
     let at = format!("after {} of {total} points", total - missing);
+    if let Some(sh) = shard {
+        Manifest {
+            format: shard::FORMAT.into(),
+            command: "sweep".into(),
+            study: study.clone(),
+            what: format!("{what} --omega {}", args.omega),
+            shard: sh,
+            items: points * curves.len(),
+            complete: missing == 0,
+            end: end.label().into(),
+            data: serde_json::to_value(ShardData {
+                labels: labels.clone(),
+                points,
+            })?,
+        }
+        .write(&out)?;
+    }
     if args.json {
         print_json(&curves)?;
         return super::ending::conclude_at(&end, &what, &at);
@@ -304,4 +332,98 @@ pub fn run(args: SweepArgs) -> anyhow::Result<()> {
     }
     println!("wrote {}\nwrote {}", csv.display(), png.display());
     super::ending::conclude_at(&end, &what, &at)
+}
+
+/// Write `sweep.csv` and `sweep.png` of `rows` (curve by curve, in `labels` order) into
+/// `dir`; returns their paths.
+fn write_files(
+    dir: &std::path::Path,
+    labels: &[String],
+    rows: &[SweepRow],
+) -> anyhow::Result<(PathBuf, PathBuf)> {
+    let csv = dir.join("sweep.csv");
+    write_csv(&csv, rows).with_context(|| format!("writing {}", csv.display()))?;
+    let mut c1 = Chart::new("x1 amplitude against ω (Fig. 13a)", "ω (rad/s)", "x1 (mm)");
+    let mut c2 = Chart::new("x2 amplitude against ω (Fig. 13b)", "ω (rad/s)", "x2 (mm)");
+    // The rows come curve by curve; a label may repeat (the same --vary value twice).
+    let mut k = 0;
+    for label in labels {
+        let start = k;
+        while k < rows.len() && rows[k].curve == *label {
+            k += 1;
+        }
+        let curve = &rows[start..k];
+        c1.series.push(Series::line(
+            label,
+            curve.iter().map(|r| (r.omega_rad_s, r.x1_mm)).collect(),
+        ));
+        c2.series.push(Series::line(
+            label,
+            curve.iter().map(|r| (r.omega_rad_s, r.x2_mm)).collect(),
+        ));
+    }
+    let png = dir.join("sweep.png");
+    save_png_grid(&[c1, c2], 2, &png, (700, 500))?;
+    Ok((csv, png))
+}
+
+/// `flipflow merge` of sweep shards (`found`, complete, one study, in shard order):
+/// `sweep.csv` and `sweep.png` of the whole sweep into `out`, the same bytes a single
+/// run writes (the CSV) and the same figure.
+pub fn merge(found: &[shard::Found], out: &std::path::Path) -> anyhow::Result<Vec<PathBuf>> {
+    let n = found.len();
+    let first = &found[0];
+    let data: ShardData = first.manifest.data(&first.path())?;
+    let points = data.points;
+    // Each shard's rows, curve by curve: blocks[shard][curve].
+    let mut blocks: Vec<Vec<Vec<SweepRow>>> = Vec::with_capacity(n);
+    for f in found {
+        let d: ShardData = f.manifest.data(&f.path())?;
+        if d.labels != data.labels || d.points != points {
+            bail!(
+                "{}: the curves or points differ from {}'s; re-run the shard",
+                f.path().display(),
+                first.path().display()
+            );
+        }
+        let path = f.dir.join("sweep.csv");
+        let mut r = csv::Reader::from_path(&path)
+            .with_context(|| format!("{}: cannot read; re-run the shard", path.display()))?;
+        let rows: Vec<SweepRow> = r
+            .deserialize()
+            .collect::<Result<_, _>>()
+            .with_context(|| format!("{}: not a sweep table; re-run the shard", path.display()))?;
+        let per_curve = f.manifest.shard.items(points).len();
+        if rows.len() != per_curve * data.labels.len() {
+            bail!(
+                "{}: {} rows, shard {} of {} curves × {points} points has {}; re-run the shard",
+                path.display(),
+                rows.len(),
+                f.manifest.shard,
+                data.labels.len(),
+                per_curve * data.labels.len()
+            );
+        }
+        let mut curves = Vec::new();
+        for (c, label) in data.labels.iter().enumerate() {
+            let block = rows[c * per_curve..(c + 1) * per_curve].to_vec();
+            if let Some(bad) = block.iter().find(|r| r.curve != *label) {
+                bail!(
+                    "{}: a row of curve {:?} where {label:?} was expected; re-run the shard",
+                    path.display(),
+                    bad.curve
+                );
+            }
+            curves.push(block);
+        }
+        blocks.push(curves);
+    }
+    let mut rows = Vec::with_capacity(points * data.labels.len());
+    for c in 0..data.labels.len() {
+        for k in 0..points {
+            rows.push(blocks[k % n][c][k / n].clone());
+        }
+    }
+    let (csv, png) = write_files(out, &data.labels, &rows)?;
+    Ok(vec![csv, png])
 }

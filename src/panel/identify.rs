@@ -16,7 +16,17 @@ use crate::engine::{Progress, RunEnd, RunOptions};
 use crate::scenario::{IdentifyConfig, PanelChainConfig};
 
 /// Which end force the loops (and so Eq. 10's K and Eq. 12's D) use.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, clap::ValueEnum)]
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Eq,
+    serde::Serialize,
+    serde::Deserialize,
+    clap::ValueEnum,
+)]
 pub enum EndForce {
     /// The force transmitted to the fixed clamp A (blocked transfer stiffness, ISO
     /// 10846): what the panel passes on to the frame it is clamped to.
@@ -268,8 +278,6 @@ pub fn identify_with(
     on_done: &(dyn Fn(usize) + Sync),
     control: IdentifyControl,
 ) -> Result<Identification, DemError> {
-    let reps = cfg.replicates.max(1) as usize;
-    let reps_of = |n: usize| if n == 0 { 1 } else { reps };
     let largest = counts.iter().copied().max().unwrap_or(0);
     super::rig::check_stepping(
         cfg,
@@ -279,6 +287,28 @@ pub fn identify_with(
         },
     )?;
     let jobs = jobs(counts, cfg.replicates, seed);
+    let all = run_jobs(panel, cfg, particles, &jobs, on_done, control)?;
+    Ok(assemble(
+        panel,
+        cfg,
+        counts,
+        all,
+        degree,
+        force,
+        connected_mass_kg,
+    ))
+}
+
+/// Run the rig for each of `jobs` ((count, seed), from [`jobs`]) in parallel; the
+/// results are in job order, `None` for a run skipped after a stop or a divergence.
+pub fn run_jobs(
+    panel: &PanelChainConfig,
+    cfg: &IdentifyConfig,
+    particles: &ParticlesConfig,
+    jobs: &[(usize, u64)],
+    on_done: &(dyn Fn(usize) + Sync),
+    control: IdentifyControl,
+) -> Result<Vec<Option<RigRun>>, DemError> {
     // A diverged run skips the runs that have not started yet.
     let halted = AtomicBool::new(false);
     let stopped = || {
@@ -314,6 +344,24 @@ pub fn identify_with(
             Ok(Some(run))
         })
         .collect::<Result<_, DemError>>()?;
+    Ok(all)
+}
+/// The identification of `counts` from the rig runs of their [`jobs`] (`all`, in job
+/// order; `None` for a run that did not run): the counts whose every run completed
+/// make the rows and the fits; the first run of each count keeps its trace for the
+/// loop plots. [`identify_with`] is [`run_jobs`] then this; a merge of sharded runs
+/// calls it on the runs of every shard.
+pub fn assemble(
+    panel: &PanelChainConfig,
+    cfg: &IdentifyConfig,
+    counts: &[usize],
+    all: Vec<Option<RigRun>>,
+    degree: usize,
+    force: EndForce,
+    connected_mass_kg: Option<f64>,
+) -> Identification {
+    let reps = cfg.replicates.max(1) as usize;
+    let reps_of = |n: usize| if n == 0 { 1 } else { reps };
     let end = all
         .iter()
         .flatten()
@@ -423,7 +471,7 @@ pub fn identify_with(
         })
         .collect();
     let runs = firsts;
-    Ok(Identification {
+    Identification {
         force,
         rows,
         stiffness_fit,
@@ -432,5 +480,5 @@ pub fn identify_with(
         panel_mass_kg: runs.first().map(|r| r.panel_mass_kg).unwrap_or(0.0),
         runs,
         end,
-    })
+    }
 }
