@@ -1,23 +1,33 @@
 //! `flipflow optimize STUDY`: the shear-spring design of the paper's §4 with NSGA-II:
 //! a progress bar per generation, the Pareto set as CSV, and PNGs like Figs. 16–19;
 //! prints every Pareto spring as the `--set` override that hands it to other commands.
+//!
+//! After every generation the run's state is written to `OUT/optimize.checkpoint.ron`
+//! (atomically; `crate::optimize::checkpoint`). SIGINT or SIGTERM (a scheduler's time
+//! limit) stops the run after the generation in progress, with that checkpoint
+//! written, and exits with 130 / 143; `--resume` continues from the checkpoint and
+//! ends with the files of the uninterrupted run. A checkpoint of a finished run makes
+//! `--resume` write the outputs without running a generation.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::Context;
+use anyhow::{Context, bail};
 use clap::Args;
 
 use super::common::{check_budget, print_json};
+use super::ending::Stopped;
 use super::progress::Reporter;
+use super::{shard, signals};
 use crate::lumped;
 use crate::numeric::linspace;
+use crate::optimize::checkpoint::{self, Checkpoint};
 use crate::optimize::dynamic_stiffness::dynamic_stiffness_curve;
 use crate::optimize::spring_design::{
     PAPER_BASELINE_GAMMA_PCT, PAPER_PARETO_GAMMA_PCT, SpringAssessment, SpringDesign,
 };
 use crate::optimize::study::{LoadedStudy, Study};
-use crate::optimize::{Nsga2Result, StopReason};
+use crate::optimize::{Nsga2Result, Outcome, StopReason};
 use crate::output::write_csv;
 use crate::plot::{Chart, Series, save_png, save_png_grid};
 
@@ -42,9 +52,13 @@ pub struct OptimizeArgs {
     /// Output folder (default recordings/<study name>/).
     #[arg(long)]
     pub out: Option<PathBuf>,
-    /// Write no files, only print.
+    /// Write no files, only print (and no checkpoint).
     #[arg(long)]
     pub no_files: bool,
+    /// Continue the run saved in OUT/optimize.checkpoint.ron (from a run stopped by a
+    /// signal); without a checkpoint the run starts from the beginning.
+    #[arg(long)]
+    pub resume: bool,
     /// Run even beyond the run-count, step and CPU-time limits (not the memory and
     /// disk ones).
     #[arg(long)]
@@ -126,19 +140,103 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<()> {
     );
     estimate.memory_knob = estimate.runs_knob.clone();
     check_budget(&estimate, args.force, None)?;
+    let dir = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("recordings").join(&study.name));
+    let checkpoint_path = dir.join("optimize.checkpoint.ron");
+    // The study a checkpoint belongs to: its settings, design space and scenario.
+    let study_id = shard::study_id(
+        "optimize",
+        &[
+            serde_json::to_string(study).context("serialising the study")?,
+            serde_json::to_string(solver.settings()).context("serialising the settings")?,
+            problem.scenario().to_ron(),
+        ],
+    );
+    let resume = if args.resume {
+        if args.no_files {
+            bail!(
+                "--resume reads OUT/optimize.checkpoint.ron, which --no-files never writes; drop --no-files"
+            );
+        }
+        if checkpoint_path.exists() {
+            let c = Checkpoint::load(&checkpoint_path)?;
+            if c.study != study_id {
+                bail!(
+                    "{}: a checkpoint of another study or other settings than {} with these --set; remove it, or give the --out of that run",
+                    checkpoint_path.display(),
+                    args.study.display()
+                );
+            }
+            eprintln!(
+                "flipflow optimize: resuming {} after generation {}",
+                checkpoint_path.display(),
+                c.state.generation
+            );
+            Some(c.state)
+        } else {
+            eprintln!(
+                "flipflow optimize: no checkpoint at {}; starting from the beginning",
+                checkpoint_path.display()
+            );
+            None
+        }
+    } else {
+        None
+    };
+    // Without files there is no checkpoint to finish: signals keep their default.
+    let stop = if args.no_files {
+        None
+    } else {
+        Some(signals::install()?)
+    };
     let started = Instant::now();
     let progress = Reporter::count("optimize", max_generations as u64, "generations");
     progress.announce(&estimate);
-    let result = solver.run_with_progress(problem, |g| {
+    let mut save_error = None;
+    let outcome = solver.run_resumable(problem, resume, |g, state| {
         let change = g
             .mean_spread_change
             .map(|c| format!("{c:.1e}"))
             .unwrap_or_else(|| "-".into());
         progress.set_message(format!("front {} Δspread {change}", g.front_size));
         progress.set(g.generation as u64);
+        if stop.is_some() {
+            let c = Checkpoint {
+                format: checkpoint::FORMAT.into(),
+                study: study_id.clone(),
+                state: state.clone(),
+            };
+            if let Err(e) = c.save(&checkpoint_path) {
+                save_error = Some(e);
+                return false;
+            }
+        }
+        !stop.is_some_and(|s| s.load(std::sync::atomic::Ordering::SeqCst))
     });
     progress.finish();
-    let result = result.with_context(|| format!("{}: NSGA-II run", args.study.display()))?;
+    if let Some(e) = save_error {
+        return Err(e.into());
+    }
+    let outcome = outcome.with_context(|| format!("{}: NSGA-II run", args.study.display()))?;
+    let result = match outcome {
+        Outcome::Finished(r) => r,
+        Outcome::Paused(state) => {
+            let sig = signals::received().unwrap_or(signals::Signal::Interrupt);
+            return Err(Stopped {
+                code: sig.exit_code(),
+                message: format!(
+                    "flipflow optimize {}: stopped by {} after generation {} of at most {max_generations}; {} holds the run: continue it with --resume",
+                    args.study.display(),
+                    sig.name(),
+                    state.generation,
+                    checkpoint_path.display()
+                ),
+            }
+            .into());
+        }
+    };
     let wall_s = started.elapsed().as_secs_f64();
 
     let s = problem.scenario();
@@ -156,10 +254,6 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<()> {
     let files = if args.no_files {
         Vec::new()
     } else {
-        let dir = args
-            .out
-            .clone()
-            .unwrap_or_else(|| PathBuf::from("recordings").join(&study.name));
         write_outputs(problem, &result, &baseline, &points, &dir)?
     };
     let report = |label: String, a: &SpringAssessment| SpringReport {

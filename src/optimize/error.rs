@@ -71,4 +71,10 @@ pub enum Nsga2Error {
         /// The objectives followed by the constraint values returned.
         values: Vec<f64>,
     },
+    /// A saved state does not fit the solver it was handed to.
+    #[error("the saved NSGA-II state does not fit these settings: {reason}")]
+    ResumeMismatch {
+        /// What does not fit.
+        reason: String,
+    },
 }

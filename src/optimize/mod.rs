@@ -25,6 +25,7 @@
 //! - MathWorks, "gamultiobj Algorithm", Global Optimization Toolbox documentation.
 
 pub mod builder;
+pub mod checkpoint;
 pub mod crowding;
 pub mod dominance;
 pub mod dynamic_stiffness;
@@ -42,7 +43,9 @@ pub mod variation;
 pub use builder::Nsga2Builder;
 pub use error::Nsga2Error;
 pub use hypervolume::hypervolume_2d;
-pub use nsga2::{GenerationReport, Individual, Nsga2, Nsga2Result, StopReason};
+pub use nsga2::{
+    GenerationReport, Individual, Nsga2, Nsga2Result, Nsga2State, Outcome, StopReason,
+};
 pub use problem::{Evaluation, Problem};
 pub use variation::{Crossover, Mutation};
 

@@ -13,6 +13,11 @@
 //! evaluations run on rayon but are collected in index order and do not touch the
 //! generator. The same seed therefore gives the same run on any number of threads.
 //!
+//! Resuming: after each generation [`Nsga2::run_resumable`] hands its caller the
+//! [`Nsga2State`] (population, generator position, mutation step, stall history); a
+//! run started from that state draws the same numbers in the same order, so it ends
+//! exactly where the uninterrupted run ends.
+//!
 //! ## References
 //! - K. Deb, A. Pratap, S. Agarwal, T. Meyarivan, "A fast and elitist multiobjective
 //!   genetic algorithm: NSGA-II", IEEE Trans. Evol. Comput. 6(2), 182–197, 2002.
@@ -38,7 +43,7 @@ pub struct Nsga2 {
 }
 
 /// One member of a population.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Individual {
     /// Decision variables.
     pub x: Vec<f64>,
@@ -66,7 +71,7 @@ impl Individual {
 }
 
 /// Why a run stopped.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum StopReason {
     /// The mean change of the spread fell below the function tolerance.
     FunctionTolerance,
@@ -75,7 +80,7 @@ pub enum StopReason {
 }
 
 /// What the progress callback sees after each generation.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct GenerationReport {
     /// Generation number (1 = first generation of children).
     pub generation: usize,
@@ -114,6 +119,39 @@ pub struct Nsga2Result {
     pub history: Vec<GenerationReport>,
 }
 
+/// A run between two generations: everything the next generation depends on.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Nsga2State {
+    /// Generations done (0: the initial population only).
+    pub generation: usize,
+    /// The population after `generation` generations.
+    pub population: Vec<Individual>,
+    /// The ChaCha8 generator's position (its word position, decimal) in the stream of
+    /// the settings' seed.
+    pub rng_word_pos: String,
+    /// The adaptive mutation step, for adaptive mutation.
+    pub step: Option<f64>,
+    /// The spreads of the generations so far (the stall test's history).
+    pub spreads: Vec<f64>,
+    /// The first front's extreme members after the last generation.
+    pub previous_extremes: Vec<Vec<f64>>,
+    /// One report per generation so far.
+    pub history: Vec<GenerationReport>,
+    /// Objective evaluations so far.
+    pub evaluations: usize,
+    /// Why the run stopped, once it has.
+    pub stop: Option<StopReason>,
+}
+
+/// How [`Nsga2::run_resumable`] ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// The run reached its stopping rule.
+    Finished(Nsga2Result),
+    /// The caller stopped it after a generation; the state continues it.
+    Paused(Box<Nsga2State>),
+}
+
 impl Nsga2 {
     /// A builder with the paper's Table 5 settings.
     pub fn builder() -> Nsga2Builder {
@@ -136,41 +174,100 @@ impl Nsga2 {
         problem: &P,
         mut progress: impl FnMut(&GenerationReport),
     ) -> Result<Nsga2Result, Nsga2Error> {
+        match self.run_resumable(problem, None, |r, _| {
+            progress(r);
+            true
+        })? {
+            Outcome::Finished(r) => Ok(r),
+            Outcome::Paused(_) => unreachable!("never paused"),
+        }
+    }
+
+    /// Run on `problem` from `resume` (a state an earlier run of the same settings and
+    /// problem handed out) or from the start; after each generation `after` sees the
+    /// report and the state, and returns whether to go on. A run resumed from a state
+    /// gives the result of the uninterrupted run, bit for bit.
+    pub fn run_resumable<P: Problem>(
+        &self,
+        problem: &P,
+        resume: Option<Nsga2State>,
+        mut after: impl FnMut(&GenerationReport, &Nsga2State) -> bool,
+    ) -> Result<Outcome, Nsga2Error> {
         let s = &self.settings;
         let bounds = checked_bounds(problem)?;
         let n = s.population_size;
         let max_generations = s.max_generations_for(problem.n_vars());
         let mut rng = ChaCha8Rng::seed_from_u64(s.seed);
-
-        let initial: Vec<Vec<f64>> = (0..n)
-            .map(|_| {
-                bounds
-                    .iter()
-                    .map(|&(lo, hi)| lo + rng.random::<f64>() * (hi - lo))
-                    .collect()
-            })
-            .collect();
-        let evaluations = evaluate_all(problem, &initial, 0)?;
-        let objectives: Vec<Vec<f64>> = evaluations.iter().map(|e| e.objectives.clone()).collect();
-        let violations: Vec<f64> = evaluations.iter().map(Evaluation::violation).collect();
-        let fronts = non_dominated_sort(&objectives, &violations);
-        let mut population = survivors(initial, evaluations, &fronts);
-        let mut n_evaluations = n;
-
-        let mut step = match s.mutation {
-            Mutation::AdaptiveFeasible { initial_step } => Some(initial_step),
-            Mutation::Polynomial { .. } => None,
+        let mut state = match resume {
+            Some(st) => {
+                if st.population.len() != n {
+                    return Err(Nsga2Error::ResumeMismatch {
+                        reason: format!(
+                            "the saved population has {} members, population_size is {n}",
+                            st.population.len()
+                        ),
+                    });
+                }
+                let pos: u128 =
+                    st.rng_word_pos
+                        .parse()
+                        .map_err(|_| Nsga2Error::ResumeMismatch {
+                            reason: format!(
+                                "rng_word_pos {:?} is not a whole number",
+                                st.rng_word_pos
+                            ),
+                        })?;
+                rng.set_word_pos(pos);
+                st
+            }
+            None => {
+                let initial: Vec<Vec<f64>> = (0..n)
+                    .map(|_| {
+                        bounds
+                            .iter()
+                            .map(|&(lo, hi)| lo + rng.random::<f64>() * (hi - lo))
+                            .collect()
+                    })
+                    .collect();
+                let evaluations = evaluate_all(problem, &initial, 0)?;
+                let objectives: Vec<Vec<f64>> =
+                    evaluations.iter().map(|e| e.objectives.clone()).collect();
+                let violations: Vec<f64> = evaluations.iter().map(Evaluation::violation).collect();
+                let fronts = non_dominated_sort(&objectives, &violations);
+                let population = survivors(initial, evaluations, &fronts);
+                Nsga2State {
+                    generation: 0,
+                    previous_extremes: first_front_extremes(&population),
+                    population,
+                    rng_word_pos: String::new(),
+                    step: match s.mutation {
+                        Mutation::AdaptiveFeasible { initial_step } => Some(initial_step),
+                        Mutation::Polynomial { .. } => None,
+                    },
+                    spreads: Vec::new(),
+                    history: Vec::new(),
+                    evaluations: n,
+                    stop: None,
+                }
+            }
         };
-        let mut stall = StallTest::new(s.function_tolerance, s.stall_generations);
-        let mut previous_extremes = first_front_extremes(&population);
-        let mut history = Vec::new();
-        let mut stop = StopReason::MaxGenerations;
-        let mut generation = 0;
-        while generation < max_generations {
-            generation += 1;
-            let (children, n_mutants) = self.make_children(&population, &bounds, step, &mut rng);
+        let mut stall = StallTest::with_spreads(
+            s.function_tolerance,
+            s.stall_generations,
+            std::mem::take(&mut state.spreads),
+        );
+        while state.stop.is_none() {
+            if state.generation >= max_generations {
+                state.stop = Some(StopReason::MaxGenerations);
+                break;
+            }
+            state.generation += 1;
+            let generation = state.generation;
+            let population = std::mem::take(&mut state.population);
+            let step = &mut state.step;
+            let (children, n_mutants) = self.make_children(&population, &bounds, *step, &mut rng);
             let child_evaluations = evaluate_all(problem, &children, generation)?;
-            n_evaluations += children.len();
+            state.evaluations += children.len();
 
             let n_parents = population.len();
             let mut xs: Vec<Vec<f64>> = population.iter().map(|i| i.x.clone()).collect();
@@ -196,15 +293,15 @@ impl Nsga2 {
             }
             debug_assert!(first_mutant >= n_parents);
 
-            population = survivors(xs, evs, &selection.kept);
+            let population = survivors(xs, evs, &selection.kept);
 
             let extremes_now = first_front_extremes(&population);
-            let mu = if previous_extremes.is_empty() {
+            let mu = if state.previous_extremes.is_empty() {
                 0.0
             } else {
-                extremes_movement(&extremes_now, &previous_extremes)
+                extremes_movement(&extremes_now, &state.previous_extremes)
             };
-            previous_extremes = extremes_now;
+            state.previous_extremes = extremes_now;
             let front_crowding: Vec<f64> = population
                 .iter()
                 .filter(|i| i.rank == 0)
@@ -215,40 +312,28 @@ impl Nsga2 {
             let report = GenerationReport {
                 generation,
                 max_generations,
-                evaluations: n_evaluations,
+                evaluations: state.evaluations,
                 front_size: front_crowding.len(),
                 feasible: population.iter().filter(|i| i.is_feasible()).count(),
                 spread: sp,
                 mean_spread_change: stall.mean_change(),
-                mutation_step: step,
+                mutation_step: state.step,
             };
-            progress(&report);
-            history.push(report);
+            state.population = population;
+            state.history.push(report.clone());
             if stall.stalled() {
-                stop = StopReason::FunctionTolerance;
-                break;
+                state.stop = Some(StopReason::FunctionTolerance);
+            } else if state.generation >= max_generations {
+                state.stop = Some(StopReason::MaxGenerations);
+            }
+            state.rng_word_pos = rng.get_word_pos().to_string();
+            state.spreads = stall.spreads().to_vec();
+            let go_on = after(&report, &state);
+            if !go_on && state.stop.is_none() {
+                return Ok(Outcome::Paused(Box::new(state)));
             }
         }
-
-        let mut pareto: Vec<Individual> = Vec::new();
-        for ind in population.iter().filter(|i| i.rank == 0) {
-            if !pareto.iter().any(|p| p.x == ind.x) {
-                pareto.push(ind.clone());
-            }
-        }
-        pareto.sort_by(|a, b| {
-            a.objectives()[0]
-                .total_cmp(&b.objectives()[0])
-                .then_with(|| a.x.partial_cmp(&b.x).unwrap_or(std::cmp::Ordering::Equal))
-        });
-        Ok(Nsga2Result {
-            pareto,
-            population,
-            generations: generation,
-            evaluations: n_evaluations,
-            stop,
-            history,
-        })
+        Ok(Outcome::Finished(finish(state)))
     }
 
     /// The children of one generation and how many of them (the last ones) are
@@ -312,6 +397,30 @@ impl Nsga2 {
                 child
             }
         }
+    }
+}
+
+/// The result of a run that stopped (`state.stop` set).
+fn finish(state: Nsga2State) -> Nsga2Result {
+    let population = state.population;
+    let mut pareto: Vec<Individual> = Vec::new();
+    for ind in population.iter().filter(|i| i.rank == 0) {
+        if !pareto.iter().any(|p| p.x == ind.x) {
+            pareto.push(ind.clone());
+        }
+    }
+    pareto.sort_by(|a, b| {
+        a.objectives()[0]
+            .total_cmp(&b.objectives()[0])
+            .then_with(|| a.x.partial_cmp(&b.x).unwrap_or(std::cmp::Ordering::Equal))
+    });
+    Nsga2Result {
+        pareto,
+        population,
+        generations: state.generation,
+        evaluations: state.evaluations,
+        stop: state.stop.unwrap_or(StopReason::MaxGenerations),
+        history: state.history,
     }
 }
 

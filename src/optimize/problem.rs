@@ -36,7 +36,7 @@ pub trait Problem: Sync {
 }
 
 /// The objectives and constraint values of one candidate.
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Evaluation {
     /// Objective values `f_i(x)`, to be minimised.
     pub objectives: Vec<f64>,

@@ -104,6 +104,19 @@ impl StallTest {
         }
     }
 
+    /// A test that has already recorded `spreads` (a resumed run).
+    pub fn with_spreads(tolerance: f64, window: usize, spreads: Vec<f64>) -> Self {
+        Self {
+            spreads,
+            ..Self::new(tolerance, window)
+        }
+    }
+
+    /// The spreads recorded so far, oldest first.
+    pub fn spreads(&self) -> &[f64] {
+        &self.spreads
+    }
+
     /// Record the spread of the newest generation.
     pub fn push(&mut self, spread: f64) {
         self.spreads.push(spread);
