@@ -192,7 +192,7 @@ fn sweep_shards_partition_the_points() {
             d,
         ]);
         assert!(ok, "{err}");
-        let name = format!("sweep.shard-{}-of-2.csv", &shard[..1]);
+        let name = format!("shard-{}-of-2/sweep.csv", &shard[..1]);
         let csv = std::fs::read_to_string(dir.join(name)).unwrap();
         rows.extend(csv.lines().skip(1).map(|l| l.to_string()));
     }
