@@ -368,29 +368,19 @@ pub fn collect(dirs: &[PathBuf]) -> anyhow::Result<Vec<Found>> {
         }
         by_index[i] = Some(f);
     }
-    let missing: Vec<String> = (0..n)
-        .filter(|&i| by_index[i].is_none())
-        .map(|i| format!("{i}/{n}"))
-        .collect();
-    if !missing.is_empty() {
+    let missing: Vec<usize> = (0..n).filter(|&i| by_index[i].is_none()).collect();
+    if let Some(&i) = missing.first() {
         let parent = first.dir.parent().unwrap_or(Path::new("."));
+        let names: Vec<String> = missing.iter().map(|i| format!("{i}/{n}")).collect();
         bail!(
             "{}: shard(s) {} of study {} are missing (expected {}); run them with --shard I/N, or give their folders too",
             parent.display(),
-            missing.join(", "),
+            names.join(", "),
             m0.study,
-            Shard {
-                index: missing[0]
-                    .split('/')
-                    .next()
-                    .unwrap_or("0")
-                    .parse()
-                    .unwrap_or(0),
-                count: n
-            }
-            .dir(parent)
-            .join(MANIFEST)
-            .display()
+            Shard { index: i, count: n }
+                .dir(parent)
+                .join(MANIFEST)
+                .display()
         );
     }
     Ok(by_index.into_iter().flatten().collect())
