@@ -42,7 +42,7 @@ fn an_optimisation_stopped_by_sigterm_resumes_to_the_same_pareto_set() {
 
     let cut = dir.join("cut");
     let checkpoint = cut.join("optimize.checkpoint.ron");
-    let mut child = optimize(&cut, &[]).spawn().unwrap();
+    let child = optimize(&cut, &[]).spawn().unwrap();
     let start = Instant::now();
     while !checkpoint.exists() {
         assert!(start.elapsed() < Duration::from_secs(60), "no checkpoint");
