@@ -492,15 +492,27 @@ fn run_shard(
         })?,
     }
     .write(&out)?;
-    println!(
-        "{origin}: shard {sh}: {} of the study's {} rig runs",
-        mine.len(),
-        all_jobs.len()
-    );
-    for f in &files {
-        println!("wrote {f}");
+    files.push(manifest.display().to_string());
+    if args.json {
+        print_json(&serde_json::json!({
+            "scenario": s.name,
+            "shard": sh.to_string(),
+            "runs": mine.len(),
+            "study_runs": all_jobs.len(),
+            "end": end.label(),
+            "complete": end.is_complete(),
+            "files": files,
+        }))?;
+    } else {
+        println!(
+            "{origin}: shard {sh}: {} of the study's {} rig runs",
+            mine.len(),
+            all_jobs.len()
+        );
+        for f in &files {
+            println!("wrote {f}");
+        }
     }
-    println!("wrote {}", manifest.display());
     let at_s = runs
         .iter()
         .flatten()
