@@ -231,14 +231,18 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
     progress.announce(&estimate);
     let on_steps = |n: u64| progress.inc(n);
     let id = panel::identify_with(
-        &pc,
-        &cfg,
-        &s.particles,
-        &counts,
-        s.seed,
-        args.degree,
-        args.force,
-        m,
+        panel::IdentifyStudy {
+            panel: &pc,
+            rig: &cfg,
+            particles: &s.particles,
+            counts: &counts,
+            seed: s.seed,
+        },
+        panel::IdentifyFit {
+            degree: args.degree,
+            force: args.force,
+            connected_mass_kg: m,
+        },
         &|_| {},
         IdentifyControl {
             stop: Some(stop),
@@ -588,9 +592,11 @@ pub fn merge(found: &[shard::Found], out: &std::path::Path) -> anyhow::Result<Ve
         &cfg,
         &d0.counts,
         all,
-        d0.degree,
-        d0.force,
-        d0.connected_mass_kg,
+        panel::IdentifyFit {
+            degree: d0.degree,
+            force: d0.force,
+            connected_mass_kg: d0.connected_mass_kg,
+        },
     );
     let files = write_outputs(&id, out)?;
     let rec = id.recommend(d0.recommend_for);

@@ -230,54 +230,63 @@ impl Identification {
     }
 }
 
-/// Run the rig `cfg.replicates` times for each count in `counts` (overriding
-/// `particles.count`) with seeds `seed`, `seed + 1`, …, take K and D from `force`
-/// (means over the replicates), fit with polynomials of `degree`. `connected_mass_kg` is
-/// the m of Eq. 16; `None` takes the mass the panel carries, panel + particles of each
-/// count. `on_done` is called after each run (progress).
-#[allow(clippy::too_many_arguments)]
+/// What an identification runs: the rig and its particles (`particles.count` is
+/// overridden by each of `counts`), and the first seed (replicate r of a count runs with
+/// `seed + r`).
+#[derive(Debug, Clone, Copy)]
+pub struct IdentifyStudy<'a> {
+    /// The panel chain in the rig.
+    pub panel: &'a PanelChainConfig,
+    /// The rig's drive and measurement settings (replicates included).
+    pub rig: &'a IdentifyConfig,
+    /// The material group.
+    pub particles: &'a ParticlesConfig,
+    /// The particle counts identified.
+    pub counts: &'a [usize],
+    /// The first seed.
+    pub seed: u64,
+}
+
+/// How the rig runs are reduced to k_ez(n) and d(n).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IdentifyFit {
+    /// Degree of the polynomials in n.
+    pub degree: usize,
+    /// Which end force gives K and D.
+    pub force: EndForce,
+    /// The m of Eq. 16; `None` takes the mass the panel carries, panel + particles of
+    /// each count.
+    pub connected_mass_kg: Option<f64>,
+}
+
+/// Run the rig `study.rig.replicates` times for each count of `study`, take K and D
+/// from `fit.force` (means over the replicates) and fit them. `on_done` is called after
+/// each run (progress).
 pub fn identify(
-    panel: &PanelChainConfig,
-    cfg: &IdentifyConfig,
-    particles: &ParticlesConfig,
-    counts: &[usize],
-    seed: u64,
-    degree: usize,
-    force: EndForce,
-    connected_mass_kg: Option<f64>,
+    study: IdentifyStudy,
+    fit: IdentifyFit,
     on_done: &(dyn Fn(usize) + Sync),
 ) -> Result<Identification, DemError> {
-    identify_with(
-        panel,
-        cfg,
-        particles,
-        counts,
-        seed,
-        degree,
-        force,
-        connected_mass_kg,
-        on_done,
-        IdentifyControl::default(),
-    )
+    identify_with(study, fit, on_done, IdentifyControl::default())
 }
 
 /// [`identify`] with a stop flag and a step counter (`control`). Every rig's stepping
 /// is checked before any run starts (`rig::check_stepping`). The rig runs are
 /// independent and their results are combined in job order, so the result does not
 /// depend on the number of threads.
-#[allow(clippy::too_many_arguments)]
 pub fn identify_with(
-    panel: &PanelChainConfig,
-    cfg: &IdentifyConfig,
-    particles: &ParticlesConfig,
-    counts: &[usize],
-    seed: u64,
-    degree: usize,
-    force: EndForce,
-    connected_mass_kg: Option<f64>,
+    study: IdentifyStudy,
+    fit: IdentifyFit,
     on_done: &(dyn Fn(usize) + Sync),
     control: IdentifyControl,
 ) -> Result<Identification, DemError> {
+    let IdentifyStudy {
+        panel,
+        rig: cfg,
+        particles,
+        counts,
+        seed,
+    } = study;
     let largest = counts.iter().copied().max().unwrap_or(0);
     super::rig::check_stepping(
         cfg,
@@ -288,15 +297,7 @@ pub fn identify_with(
     )?;
     let jobs = jobs(counts, cfg.replicates, seed);
     let all = run_jobs(panel, cfg, particles, &jobs, on_done, control)?;
-    Ok(assemble(
-        panel,
-        cfg,
-        counts,
-        all,
-        degree,
-        force,
-        connected_mass_kg,
-    ))
+    Ok(assemble(panel, cfg, counts, all, fit))
 }
 
 /// Run the rig for each of `jobs` ((count, seed), from [`jobs`]) in parallel; the
@@ -356,10 +357,13 @@ pub fn assemble(
     cfg: &IdentifyConfig,
     counts: &[usize],
     all: Vec<Option<RigRun>>,
-    degree: usize,
-    force: EndForce,
-    connected_mass_kg: Option<f64>,
+    fit: IdentifyFit,
 ) -> Identification {
+    let IdentifyFit {
+        degree,
+        force,
+        connected_mass_kg,
+    } = fit;
     let reps = cfg.replicates.max(1) as usize;
     let reps_of = |n: usize| if n == 0 { 1 } else { reps };
     let end = all

@@ -31,8 +31,8 @@ pub use chain::{End, PanelChain};
 pub use deck::PanelDeck;
 pub use fit::PolyFit;
 pub use identify::{
-    EndForce, Identification, IdentifyControl, IdentifyRow, LoopFigures, Recommendation, identify,
-    identify_with,
+    EndForce, Identification, IdentifyControl, IdentifyFit, IdentifyRow, IdentifyStudy,
+    LoopFigures, Recommendation, identify, identify_with,
 };
 pub use rig::{IdentificationRig, RigRun};
 pub use tension::LinkLaw;

@@ -6,7 +6,10 @@
 use std::path::Path;
 
 use flipflow::dem::ParticlesConfig;
-use flipflow::panel::{EndForce, Identification, IdentifyConfig, PanelChainConfig, identify};
+use flipflow::panel::{
+    EndForce, Identification, IdentifyConfig, IdentifyFit, IdentifyStudy, PanelChainConfig,
+    identify,
+};
 
 use crate::cli_support::{run_in, scratch, world};
 
@@ -103,14 +106,18 @@ fn identify_on(threads: usize) -> Identification {
         .unwrap();
     pool.install(|| {
         identify(
-            &PanelChainConfig::taut(),
-            &cfg,
-            &particles,
-            &[0, 6],
-            1,
-            1,
-            EndForce::DrivingPoint,
-            None,
+            IdentifyStudy {
+                panel: &PanelChainConfig::taut(),
+                rig: &cfg,
+                particles: &particles,
+                counts: &[0, 6],
+                seed: 1,
+            },
+            IdentifyFit {
+                degree: 1,
+                force: EndForce::DrivingPoint,
+                connected_mass_kg: None,
+            },
             &|_| {},
         )
         .unwrap()

@@ -10,7 +10,7 @@
 //! values); no particle is lost or goes through the panel; and the quadratic k_ez(n)
 //! reproduces every mean K within 1.2 %.
 
-use flipflow::panel::{EndForce, identify};
+use flipflow::panel::{EndForce, IdentifyFit, IdentifyStudy, identify};
 use flipflow::scenario::Scenario;
 
 /// The published table (n, K_dp N/m, θ_dp °, K_tr N/m, θ_tr °): means of three beds.
@@ -36,14 +36,18 @@ fn full_identification_of_the_world_file() {
     let cfg = s.identify.clone().expect("identify");
     let counts: Vec<usize> = PUBLISHED.iter().map(|p| p.0).collect();
     let id = identify(
-        &panel,
-        &cfg,
-        &s.particles,
-        &counts,
-        s.seed,
-        2,
-        EndForce::DrivingPoint,
-        None,
+        IdentifyStudy {
+            panel: &panel,
+            rig: &cfg,
+            particles: &s.particles,
+            counts: &counts,
+            seed: s.seed,
+        },
+        IdentifyFit {
+            degree: 2,
+            force: EndForce::DrivingPoint,
+            connected_mass_kg: None,
+        },
         &|_| {},
     )
     .expect("rig");

@@ -4,7 +4,9 @@
 //! panel (no bed) runs once.
 
 use flipflow::dem::ParticlesConfig;
-use flipflow::panel::{EndForce, IdentifyConfig, PanelChainConfig, identify};
+use flipflow::panel::{
+    EndForce, IdentifyConfig, IdentifyFit, IdentifyStudy, PanelChainConfig, identify,
+};
 
 fn cfg(replicates: u32) -> IdentifyConfig {
     IdentifyConfig {
@@ -23,14 +25,18 @@ fn replicated_figures_are_the_means_of_single_runs() {
     let p = ParticlesConfig::default();
     let run = |r: u32, seed: u64| {
         identify(
-            &panel,
-            &cfg(r),
-            &p,
-            &[0, 30],
-            seed,
-            1,
-            EndForce::DrivingPoint,
-            None,
+            IdentifyStudy {
+                panel: &panel,
+                rig: &cfg(r),
+                particles: &p,
+                counts: &[0, 30],
+                seed,
+            },
+            IdentifyFit {
+                degree: 1,
+                force: EndForce::DrivingPoint,
+                connected_mass_kg: None,
+            },
             &|_| {},
         )
         .unwrap()

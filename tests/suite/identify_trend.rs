@@ -11,7 +11,9 @@
 use flipflow::constants::GRAVITY_M_S2;
 use flipflow::dem::{PAPER_FRICTION_PARTICLE_PANEL, ParticlesConfig};
 use flipflow::panel::estimate::axial_inertia_split_n_per_m;
-use flipflow::panel::{EndForce, IdentifyConfig, PanelChainConfig, identify};
+use flipflow::panel::{
+    EndForce, IdentifyConfig, IdentifyFit, IdentifyStudy, PanelChainConfig, identify,
+};
 
 #[test]
 fn stiffness_and_loss_angle_rise_with_particles_and_the_fit_reproduces_k() {
@@ -26,14 +28,18 @@ fn stiffness_and_loss_angle_rise_with_particles_and_the_fit_reproduces_k() {
     let counts = [0, 100, 300];
     let particles = ParticlesConfig::default();
     let id = identify(
-        &panel,
-        &cfg,
-        &particles,
-        &counts,
-        1,
-        1,
-        EndForce::DrivingPoint,
-        None,
+        IdentifyStudy {
+            panel: &panel,
+            rig: &cfg,
+            particles: &particles,
+            counts: &counts,
+            seed: 1,
+        },
+        IdentifyFit {
+            degree: 1,
+            force: EndForce::DrivingPoint,
+            connected_mass_kg: None,
+        },
         &|_| {},
     )
     .expect("rig");
