@@ -47,3 +47,44 @@ pub const ALL: [(&str, &str); 11] = [
 /// The motion channels (x1, x2 and their velocities): the first four of [`ALL`], what
 /// a run with [`Detail::Motion`](crate::engine::Detail::Motion) keeps.
 pub const MOTION: &[(&str, &str)] = ALL.split_at(4).0;
+
+/// The 3D machine's (`testbed.x_only: false`) channels after [`ALL`]: each frame's
+/// centre-of-mass displacement from the static equilibrium and its rotation vector
+/// from the equilibrium orientation (machine axes: x along the deck, y normal, z
+/// across). Its traced points follow, [`POINT_SUFFIXES`] each. A 3D run's force
+/// channels in [`ALL`] are about the static equilibrium (the preloads left out), and
+/// its x1, x2 are the frames' box-centre displacements along x, as in the x-only world.
+pub const FRAMES_3D: [(&str, &str); 12] = [
+    ("main_x_m", "m"),
+    ("main_y_m", "m"),
+    ("main_z_m", "m"),
+    ("main_rx_rad", "rad"),
+    ("main_ry_rad", "rad"),
+    ("main_rz_rad", "rad"),
+    ("floating_x_m", "m"),
+    ("floating_y_m", "m"),
+    ("floating_z_m", "m"),
+    ("floating_rx_rad", "rad"),
+    ("floating_ry_rad", "rad"),
+    ("floating_rz_rad", "rad"),
+];
+
+/// Suffixes of a traced point's channels `{point}{suffix}`: its displacement from the
+/// static equilibrium along x, y, z, m.
+pub const POINT_SUFFIXES: [&str; 3] = ["_x_m", "_y_m", "_z_m"];
+
+/// Every channel of a 3D run with traced points `points`, in trace order: [`ALL`],
+/// [`FRAMES_3D`], then each point's three.
+pub fn frames_3d(points: &[&str]) -> Vec<(String, String)> {
+    let mut out: Vec<(String, String)> = ALL
+        .iter()
+        .chain(FRAMES_3D.iter())
+        .map(|(n, u)| (n.to_string(), u.to_string()))
+        .collect();
+    for p in points {
+        for s in POINT_SUFFIXES {
+            out.push((format!("{p}{s}"), "m".to_string()));
+        }
+    }
+    out
+}

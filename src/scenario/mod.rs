@@ -10,6 +10,7 @@
 //! names say so) and are converted in [`crate::spring`].
 
 mod error;
+mod frames_3d;
 mod machine;
 mod overrides;
 mod panel;
@@ -19,6 +20,9 @@ mod solver;
 mod testbed;
 
 pub use error::{InputError, ScenarioError};
+pub use frames_3d::{
+    Exciter3d, ExciterKind, FrameName, Frames3d, NamedPoint, ShearRow, SupportMount,
+};
 pub use machine::{
     Exciter, FractionalMethod, Frame, Friction, Machine, Panel, ShearSprings, Support, Viscous,
     X0Policy,

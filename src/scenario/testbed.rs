@@ -3,6 +3,8 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::Frames3d;
+
 /// Default time steps per excitation period. dt = 2π/(ω·2048) ≈ 4.4e-5 s at 70 rad/s,
 /// so dt·ω_max stays below 0.01 for the stiffest element (support springs
 /// √(k1/m1) ≈ 30 rad/s, shear-spring bank √(24·k_e/μ) ≈ 70 rad/s): the explicit
@@ -25,9 +27,12 @@ pub struct TestbedConfig {
     /// A fixed rapier time step in s, overriding `steps_per_period` when set.
     pub dt_s: Option<f64>,
     /// Lock every degree of freedom except x translation (`LockedAxes`), which makes
-    /// the world exactly Eq. 18. `false` is not supported yet (the y/z and rotational
-    /// stiffness of supports and shear springs is not modelled).
+    /// the world exactly Eq. 18. `false`: both frames free in six degrees of freedom,
+    /// every element at its mount points ([`Frames3d`], the `frames_3d` block).
     pub x_only: bool,
+    /// The three-dimensional machine (used when `x_only` is false): deck inclination,
+    /// inertia, element mounts, exciter direction, named points (docs/machine_3d.md).
+    pub frames_3d: Frames3d,
     /// Rapier's `IntegrationParameters::length_unit` in m: the scale of contact
     /// tolerances. 1 m suits the frames; set it near the particle size with particles.
     pub length_unit_m: f64,
@@ -80,6 +85,7 @@ impl Default for TestbedConfig {
             steps_per_period: DEFAULT_STEPS_PER_PERIOD,
             dt_s: None,
             x_only: true,
+            frames_3d: Frames3d::default(),
             length_unit_m: 1.0,
             solver_iterations: 1,
             trace_samples_per_period: 512,
@@ -135,11 +141,7 @@ impl TestbedConfig {
             ));
         }
         if !self.x_only {
-            return Err(v(
-                "testbed.x_only",
-                0.0,
-                "only x_only: true is implemented (set testbed.x_only=true)",
-            ));
+            self.frames_3d.validate(v)?;
         }
         let positive = [
             (

@@ -48,6 +48,7 @@ pub mod bench;
 pub use crate::channels;
 pub mod components;
 mod error;
+pub mod machine3d;
 pub mod recording;
 pub mod resources;
 pub mod systems;

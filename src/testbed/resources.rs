@@ -5,7 +5,7 @@
 //! in [`super::systems`] filters by component (`With<…>` or a required component).
 
 use bevy_ecs::prelude::*;
-use rapier3d_f64::prelude::PhysicsWorld;
+use rapier3d_f64::prelude::{PhysicsWorld, RigidBodyHandle};
 
 use super::TestbedError;
 use super::recording::TestbedRecording;
@@ -59,4 +59,26 @@ pub struct RecordingSlot {
     pub recording: Option<TestbedRecording>,
     /// The first error of a system (recording or divergence); the run stops on it.
     pub error: Option<TestbedError>,
+    /// The 3D machine's `/frames_3d` topic, when the run records one.
+    pub frames_3d: Option<crate::record::ScalarChannel>,
+}
+
+/// The 3D machine (`testbed.x_only: false`): its model, the frames' rapier bodies, one
+/// RSS per shear spring, and what the step's forces were (for the trace).
+#[derive(Resource, Debug)]
+pub struct Frames3dState {
+    /// The machine and its static equilibrium.
+    pub machine: super::machine3d::Machine3d,
+    /// Main and floating frame bodies.
+    pub handles: [RigidBodyHandle; 2],
+    /// One spring per shear spring, in element order.
+    pub springs: Vec<crate::spring::ShearSpring>,
+    /// The step's channel values of [`crate::channels::ALL`] that are forces and x0
+    /// (exciter, RSS elastic, friction, viscous, panel, support, x0), about the
+    /// static equilibrium.
+    pub forces: [f64; 7],
+    /// The step's [`crate::channels::FRAMES_3D`] and point channels.
+    pub extra: Vec<f64>,
+    /// The support and panel elements' x forces at the equilibrium (subtracted).
+    pub static_x_n: (f64, f64),
 }

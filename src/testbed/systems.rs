@@ -201,6 +201,7 @@ pub fn record(
     support: Query<&ElementForce, With<SupportSpring>>,
     shear: Query<&ShearSpringBank>,
     panel: Query<&ElementForce, With<PanelElement>>,
+    frames_3d: Option<Res<super::resources::Frames3dState>>,
     mut sink: ResMut<TraceSink>,
     mut slot: NonSendMut<RecordingSlot>,
 ) {
@@ -226,7 +227,7 @@ pub fn record(
             (f, b.spring.x0_m())
         });
     // The order of `channels::ALL`.
-    let sample = [
+    let mut sample = [
         main.x_m,
         float.x_m - main.x_m,
         main.v_m_s,
@@ -240,13 +241,28 @@ pub fn record(
         bank.1,
     ];
     debug_assert_eq!(sample.len(), channels::ALL.len());
+    if let Some(f3) = &frames_3d {
+        sample[4..].copy_from_slice(&f3.forces);
+    }
     let t = clock.time_s();
     if clock.step % sink.every == 0 {
-        sink.trace.push(t, &sample);
+        match &frames_3d {
+            Some(f3) => {
+                let mut all = sample.to_vec();
+                all.extend_from_slice(&f3.extra);
+                sink.trace.push(t, &all);
+            }
+            None => sink.trace.push(t, &sample),
+        }
     }
     let slot = &mut *slot;
     if let Some(rec) = slot.recording.as_mut() {
         let mut r = rec.log_numeric(clock.step, t, &sample);
+        if let (true, Some(ch), Some(f3)) = (r.is_ok(), slot.frames_3d, &frames_3d)
+            && rec.wants_numeric(clock.step)
+        {
+            r = rec.log_scalars(ch, t, &f3.extra);
+        }
         if r.is_ok() && rec.wants_display(clock.step) {
             let bodies: Vec<_> = frames.iter().collect();
             r = rec.log_display(t, &bodies);
@@ -263,4 +279,92 @@ pub fn advance_clock(mut clock: ResMut<StepClock>, mut q: Query<(&mut Kinematics
         *k = m.0;
     }
     clock.step += 1;
+}
+
+fn vec3(v: Vector) -> nalgebra::Vector3<f64> {
+    nalgebra::Vector3::new(v.x, v.y, v.z)
+}
+
+fn glam3(v: nalgebra::Vector3<f64>) -> Vector {
+    Vector::new(v.x, v.y, v.z)
+}
+
+/// The 3D frames' states at t_n, read from their rapier bodies.
+pub fn frames_3d_states(
+    phys: &Physics,
+    handles: &[rapier3d_f64::prelude::RigidBodyHandle; 2],
+) -> [super::machine3d::BodyState; 2] {
+    handles.map(|h| {
+        let rb = &phys.0.bodies[h];
+        let q = rb.rotation();
+        super::machine3d::BodyState {
+            com_m: vec3(rb.center_of_mass()),
+            rotation: nalgebra::UnitQuaternion::new_normalize(nalgebra::Quaternion::new(
+                q.w, q.x, q.y, q.z,
+            )),
+            velocity_m_s: vec3(rb.linvel()),
+            angvel_rad_s: vec3(rb.angvel()),
+        }
+    })
+}
+
+/// The 3D machine's forces (`testbed.x_only: false`): every element at its mount
+/// points and the exciter, as forces and torques about the frames' centres of mass
+/// ([`super::machine3d::Machine3d::forces`]); each shear spring's RSS is committed at
+/// its dynamic deflection like the x-only bank's (trial at step 0). Also stores the
+/// step's trace values.
+pub fn frames_3d_forces(
+    clock: Res<StepClock>,
+    mut phys: ResMut<Physics>,
+    mut state: ResMut<super::resources::Frames3dState>,
+) {
+    let st = &mut *state;
+    let states = frames_3d_states(&phys, &st.handles);
+    let x = st.machine.shear_deflections(&states);
+    let mut sum = SpringForce::default();
+    let mut rss = Vec::with_capacity(x.len());
+    for (spring, xi) in st.springs.iter_mut().zip(&x) {
+        let f = if clock.step == 0 {
+            spring.trial(*xi)
+        } else {
+            spring.commit(*xi)
+        };
+        sum.elastic_n += f.elastic_n;
+        sum.friction_n += f.friction_n;
+        sum.viscous_n += f.viscous_n;
+        rss.push(f.total_n());
+    }
+    let t = clock.time_s();
+    let f = st.machine.forces(&states, t, &rss);
+    for (i, h) in st.handles.iter().enumerate() {
+        if let Some(rb) = phys.0.bodies.get_mut(*h) {
+            rb.add_force(glam3(f.force_n[i]), false);
+            rb.add_torque(glam3(f.torque_n_m[i]), false);
+        }
+    }
+    let (mut support, mut panel) = (0.0, 0.0);
+    for (e, on_b) in st.machine.elements.iter().zip(&f.element_on_b_n) {
+        match e.kind {
+            super::machine3d::ElementKind::Support => support -= on_b.x,
+            super::machine3d::ElementKind::Panel => panel -= on_b.x,
+            super::machine3d::ElementKind::Shear(_) => {}
+        }
+    }
+    let ex = &st.machine.exciter;
+    st.forces = [
+        f.exciter_n.dot(&ex.direction),
+        sum.elastic_n,
+        sum.friction_n,
+        sum.viscous_n,
+        panel - st.static_x_n.1,
+        support - st.static_x_n.0,
+        st.springs.first().map(|s| s.x0_m()).unwrap_or(0.0),
+    ];
+    st.extra.clear();
+    st.extra
+        .extend_from_slice(&st.machine.displacements(&states));
+    for p in &st.machine.points {
+        let u = st.machine.point_displacement(&states, p);
+        st.extra.extend_from_slice(&[u.x, u.y, u.z]);
+    }
 }

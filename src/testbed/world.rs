@@ -3,8 +3,8 @@
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::SingleThreadedExecutor;
 use rapier3d_f64::prelude::{
-    ColliderBuilder, IntegrationParameters, InteractionGroups, LockedAxes, PhysicsWorld,
-    RigidBodyBuilder, RigidBodyHandle, Vector,
+    ColliderBuilder, IntegrationParameters, InteractionGroups, LockedAxes, MassProperties,
+    PhysicsWorld, RigidBodyBuilder, RigidBodyHandle, Vector,
 };
 
 use super::components::*;
@@ -86,6 +86,54 @@ fn spawn_body(
         .id()
 }
 
+/// Spawn frame `i` of the 3D machine at its static equilibrium: free in six degrees
+/// of freedom, with its mass, centre of mass and principal inertia.
+fn spawn_body_3d(
+    world: &mut World,
+    role: FrameRole,
+    m3: &super::machine3d::Machine3d,
+    i: usize,
+    size_m: [f64; 3],
+) -> Entity {
+    let f = &m3.frames[i];
+    let eq = &m3.equilibrium[i];
+    let local_com = f.com_m - f.box_centre_m;
+    let origin = eq.com_m - eq.rotation * local_com;
+    let q = eq.rotation.scaled_axis();
+    let half = Vector::new(size_m[0], size_m[1], size_m[2]) * 0.5;
+    let collider = ColliderBuilder::cuboid(half.x, half.y, half.z)
+        .collision_groups(InteractionGroups::none())
+        .mass_properties(MassProperties::new(
+            Vector::new(local_com.x, local_com.y, local_com.z),
+            f.mass_kg,
+            Vector::new(f.inertia_kg_m2[0], f.inertia_kg_m2[1], f.inertia_kg_m2[2]),
+        ));
+    let body = RigidBodyBuilder::dynamic()
+        .translation(Vector::new(origin.x, origin.y, origin.z))
+        .rotation(Vector::new(q.x, q.y, q.z))
+        .can_sleep(false);
+    let mut phys = world.resource_mut::<Physics>();
+    let (handle, _) = phys.0.insert(body, collider);
+    let rb = &phys.0.bodies[handle];
+    let p = rb.translation();
+    let kin = Kinematics {
+        rest_m: p,
+        x_m: 0.0,
+        v_m_s: 0.0,
+        position_m: p,
+        rotation: *rb.rotation(),
+    };
+    world
+        .spawn((
+            role,
+            BodyLink(handle),
+            BoxGeometry { size_m },
+            kin,
+            Measured(kin),
+        ))
+        .id()
+}
+
 impl Testbed {
     /// Build the world of `scenario` with its `testbed` settings.
     pub fn new(scenario: &Scenario) -> Result<Self, TestbedError> {
@@ -123,8 +171,39 @@ impl Testbed {
                 config.main_frame_size_m,
             ),
         });
+        let machine_3d = if config.x_only {
+            None
+        } else {
+            if scenario.panel_chain.is_some() {
+                return Err(TestbedError::invalid(
+                    &origin,
+                    "testbed.x_only",
+                    0.0,
+                    "the loaded machine (panel_chain) runs on the x-only frames only; set \
+                     testbed.x_only=true or remove the panel_chain",
+                ));
+            }
+            Some(
+                super::machine3d::Machine3d::new(scenario).map_err(|e| TestbedError::Invalid {
+                    file: origin.clone(),
+                    field: e.field,
+                    value: "-".into(),
+                    reason: e.reason,
+                })?,
+            )
+        };
+        let trace = match &machine_3d {
+            None => Trace::new(&channels::ALL),
+            Some(m3) => {
+                let names: Vec<&str> = m3.points.iter().map(|p| p.name.as_str()).collect();
+                let list = channels::frames_3d(&names);
+                let refs: Vec<(&str, &str)> =
+                    list.iter().map(|(n, u)| (n.as_str(), u.as_str())).collect();
+                Trace::new(&refs)
+            }
+        };
         world.insert_resource(TraceSink {
-            trace: Trace::new(&channels::ALL),
+            trace,
             every: config.trace_decimation(omega),
         });
         world.insert_non_send(RecordingSlot::default());
@@ -140,6 +219,49 @@ impl Testbed {
             ground_size,
             None,
         );
+        if let Some(m3) = machine_3d {
+            let main = spawn_body_3d(&mut world, FrameRole::MainFrame, &m3, 0, main_size);
+            let floating = spawn_body_3d(
+                &mut world,
+                FrameRole::FloatingFrame,
+                &m3,
+                1,
+                config.floating_frame_size_m,
+            );
+            let _ = ground;
+            let handles = [main, floating].map(|e| world.get::<BodyLink>(e).expect("a body").0);
+            let params = crate::engine::spring_params(&m.shear_springs);
+            let springs = (0..m3.shear_count())
+                .map(|_| ShearSpring::new(&params, dt, scenario.period_s()))
+                .collect::<Result<Vec<_>, _>>()?;
+            let eq = m3.forces(&m3.equilibrium, 0.0, &vec![0.0; m3.shear_count()]);
+            let mut static_x = (0.0, 0.0);
+            for (e, on_b) in m3.elements.iter().zip(&eq.element_on_b_n) {
+                match e.kind {
+                    super::machine3d::ElementKind::Support => static_x.0 -= on_b.x,
+                    super::machine3d::ElementKind::Panel => static_x.1 -= on_b.x,
+                    super::machine3d::ElementKind::Shear(_) => {}
+                }
+            }
+            world.resource_mut::<Physics>().0.gravity =
+                Vector::new(m3.gravity_m_s2.x, m3.gravity_m_s2.y, m3.gravity_m_s2.z);
+            world.insert_resource(super::resources::Frames3dState {
+                machine: m3,
+                handles,
+                springs,
+                forces: [0.0; 7],
+                extra: Vec::new(),
+                static_x_n: static_x,
+            });
+            let schedule = Self::schedule(true);
+            return Ok(Self {
+                world,
+                schedule,
+                dt_s: dt,
+                config: config.clone(),
+                duration_s: scenario.solver.duration_s,
+            });
+        }
         let dynamic = |at: Vector| {
             RigidBodyBuilder::dynamic()
                 .translation(at)
@@ -208,6 +330,18 @@ impl Testbed {
             ));
         }
 
+        let schedule = Self::schedule(false);
+        Ok(Self {
+            world,
+            schedule,
+            dt_s: dt,
+            config: config.clone(),
+            duration_s: scenario.solver.duration_s,
+        })
+    }
+
+    /// The step schedule; `frames_3d` adds the 3D machine's force system.
+    fn schedule(frames_3d: bool) -> Schedule {
         let mut schedule = Schedule::default();
         schedule.set_executor(SingleThreadedExecutor::new());
         use systems::StepSet;
@@ -239,13 +373,14 @@ impl Testbed {
             systems::record.in_set(StepSet::Record),
             systems::advance_clock.in_set(StepSet::Advance),
         ));
-        Ok(Self {
-            world,
-            schedule,
-            dt_s: dt,
-            config: config.clone(),
-            duration_s: scenario.solver.duration_s,
-        })
+        if frames_3d {
+            schedule.add_systems(
+                systems::frames_3d_forces
+                    .after(systems::clear_forces)
+                    .in_set(StepSet::Forces),
+            );
+        }
+        schedule
     }
 
     /// The rapier time step, s.
