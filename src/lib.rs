@@ -19,6 +19,7 @@ pub mod engine;
 pub mod lumped;
 pub mod machine;
 pub mod material;
+pub mod modes;
 pub mod numeric;
 pub mod optimize;
 pub mod output;

@@ -33,6 +33,8 @@ enum Command {
     Run(flipflow::cli::run::RunArgs),
     /// Compare the lumped model and the testbed on one scenario.
     Compare(flipflow::cli::compare::CompareArgs),
+    /// Natural frequencies and mode shapes of the 3D machine at its static equilibrium.
+    Modes(flipflow::cli::modes::ModesArgs),
     /// Identify the panel + particles as a Kelvin–Voigt element (§3.3–3.4, Figs. 8–9).
     Identify(flipflow::cli::identify::IdentifyArgs),
     /// Merge the shards of one study (`--shard I/N` runs) into a single run's files.
@@ -60,6 +62,7 @@ fn main() {
         Command::Compare(a) => flipflow::cli::compare::run(a),
         Command::Identify(a) => flipflow::cli::identify::run(a),
         Command::Merge(a) => flipflow::cli::merge::run(a),
+        Command::Modes(a) => flipflow::cli::modes::run(a),
     };
     if let Err(e) = result {
         // A run that stopped early (signal, divergence) exits with its own status.

@@ -14,6 +14,7 @@ pub mod fit;
 pub mod identify;
 pub mod lumped;
 pub mod merge;
+pub mod modes;
 pub mod optimize;
 pub mod paper;
 pub mod progress;

@@ -168,6 +168,10 @@ pub struct Frames3d {
     pub rss_across_ratio: f64,
     /// Default RSS stiffness in compression over k_e.
     pub rss_compression_ratio: f64,
+    /// Default rows' damping across the shear direction, N·s/m per spring.
+    pub rss_across_damping_n_s_per_m: f64,
+    /// Default rows' damping in compression, N·s/m per spring.
+    pub rss_compression_damping_n_s_per_m: f64,
     /// The exciter's kind, direction and point.
     pub exciter: Exciter3d,
     /// Where the panel element (k_ez, c_dz, along the deck) acts (default: the
@@ -191,6 +195,8 @@ impl Default for Frames3d {
             shear_rows: None,
             rss_across_ratio: 1.0,
             rss_compression_ratio: 6.0,
+            rss_across_damping_n_s_per_m: 0.0,
+            rss_compression_damping_n_s_per_m: 0.0,
             exciter: Exciter3d::default(),
             panel_mount_m: None,
             points: None,
@@ -272,6 +278,20 @@ impl Frames3d {
         ] {
             if !(x.is_finite() && x > 0.0) {
                 return Err(v(&format!("{p}.{field}"), x, "must be positive"));
+            }
+        }
+        for (field, x) in [
+            (
+                "rss_across_damping_n_s_per_m",
+                self.rss_across_damping_n_s_per_m,
+            ),
+            (
+                "rss_compression_damping_n_s_per_m",
+                self.rss_compression_damping_n_s_per_m,
+            ),
+        ] {
+            if !(x.is_finite() && x >= 0.0) {
+                return Err(v(&format!("{p}.{field}"), x, "must be zero or positive"));
             }
         }
         if let Some(s) = &self.supports {

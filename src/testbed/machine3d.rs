@@ -422,8 +422,8 @@ impl Machine3d {
                         compression_axis: [0.0, 0.0, 1.0],
                         stiffness_across_n_per_m: None,
                         stiffness_compression_n_per_m: None,
-                        damping_across_n_s_per_m: 0.0,
-                        damping_compression_n_s_per_m: 0.0,
+                        damping_across_n_s_per_m: f3.rss_across_damping_n_s_per_m,
+                        damping_compression_n_s_per_m: f3.rss_compression_damping_n_s_per_m,
                     })
                     .collect()
             }

@@ -74,6 +74,8 @@ mod screen_passage;
 mod spring_tangent;
 mod spring_x0_tracker;
 mod study_shards;
+mod testbed_3d_linear;
+mod testbed_3d_static;
 mod testbed_3d_symmetric;
 mod testbed_compare;
 mod testbed_force_balance;
