@@ -72,6 +72,9 @@ struct Summary {
     /// With a panel chain: particles still on the deck, and lost over an end or baffle.
     particles_on_deck: Option<usize>,
     particles_lost: Option<usize>,
+    /// With the 3D frames (`testbed.x_only: false`): each traced point's steady
+    /// amplitude and phase lag in x, y, z.
+    points: Option<Vec<crate::testbed::machine3d::PointHarmonic>>,
 }
 
 /// Run `flipflow run`.
@@ -148,6 +151,22 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     let steady = crate::analysis::steady_state(&SteadySettings::of(&scenario), &trace)
         .ok()
         .filter(|s| s.window.cycles > 0);
+    let points = tb
+        .world()
+        .get_resource::<crate::testbed::resources::Frames3dState>()
+        .map(|f3| {
+            let names: Vec<&str> = f3.machine.points.iter().map(|p| p.name.as_str()).collect();
+            let start = steady
+                .as_ref()
+                .map(|s| s.window.start_s)
+                .unwrap_or(0.5 * duration);
+            crate::testbed::machine3d::point_harmonics(
+                &trace,
+                &names,
+                scenario.machine.exciter.omega_rad_s,
+                start,
+            )
+        });
     let summary = Summary {
         scenario: scenario.name.clone(),
         completed: end == RunEnd::Completed,
@@ -166,6 +185,7 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         screening,
         particles_on_deck,
         particles_lost,
+        points,
     };
     if args.json {
         print_json(&summary)?;
@@ -198,6 +218,25 @@ fn print_summary(s: &Summary) {
             );
         }
         None => println!("steady state: too few excitation periods to measure amplitudes"),
+    }
+    if let Some(points) = s.points.as_ref().filter(|p| !p.is_empty()) {
+        println!("steady motion of the traced points (amplitude, phase lag behind the exciter):");
+        let mut last = "";
+        for h in points {
+            if h.point != last {
+                print!("  {:<16}", h.point);
+                last = &h.point;
+            }
+            print!(
+                "  {} {:>9.4} mm {:>7.2}°",
+                h.direction,
+                h.amplitude_m * 1e3,
+                h.phase_lag_deg
+            );
+            if h.direction == "z" {
+                println!();
+            }
+        }
     }
     if let Some(sc) = &s.screening {
         super::common::print_screening(sc, s.particles_on_deck, s.particles_lost, s.simulated_s);

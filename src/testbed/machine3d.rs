@@ -922,3 +922,66 @@ mod tests {
         );
     }
 }
+
+/// The steady harmonic of a traced point's motion in one direction.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct PointHarmonic {
+    /// The point's name.
+    pub point: String,
+    /// `x`, `y` or `z` (machine axes).
+    pub direction: &'static str,
+    /// Amplitude of the component at the excitation frequency (zero-to-peak), m.
+    pub amplitude_m: f64,
+    /// Its phase lag behind cos(ωt), degrees in [0, 360).
+    pub phase_lag_deg: f64,
+}
+
+/// Least-squares fit of c + a·cos(ωt) + b·sin(ωt) to `y(t)` over the samples at or
+/// after `start_s`: (a, b), or `None` with fewer than three samples.
+pub fn harmonic_fit(t: &[f64], y: &[f64], omega_rad_s: f64, start_s: f64) -> Option<(f64, f64)> {
+    let mut n = nalgebra::Matrix3::<f64>::zeros();
+    let mut r = Vector3::zeros();
+    let mut count = 0;
+    for (ti, yi) in t.iter().zip(y).filter(|(ti, _)| **ti >= start_s) {
+        let w = omega_rad_s * ti;
+        let basis = Vector3::new(1.0, w.cos(), w.sin());
+        n += basis * basis.transpose();
+        r += basis * *yi;
+        count += 1;
+    }
+    if count < 3 {
+        return None;
+    }
+    let x = n.lu().solve(&r)?;
+    Some((x[1], x[2]))
+}
+
+/// Every traced point's steady harmonics in x, y, z from a 3D run's `trace` (the
+/// samples at or after `start_s`, the steady window's start).
+pub fn point_harmonics(
+    trace: &crate::trace::Trace,
+    points: &[&str],
+    omega_rad_s: f64,
+    start_s: f64,
+) -> Vec<PointHarmonic> {
+    let mut out = Vec::new();
+    for p in points {
+        for (dir, suffix) in ["x", "y", "z"]
+            .into_iter()
+            .zip(crate::channels::POINT_SUFFIXES)
+        {
+            let Some(c) = trace.channel(&format!("{p}{suffix}")) else {
+                continue;
+            };
+            if let Some((a, b)) = harmonic_fit(&trace.time_s, c, omega_rad_s, start_s) {
+                out.push(PointHarmonic {
+                    point: p.to_string(),
+                    direction: dir,
+                    amplitude_m: a.hypot(b),
+                    phase_lag_deg: b.atan2(a).to_degrees().rem_euclid(360.0),
+                });
+            }
+        }
+    }
+    out
+}

@@ -80,6 +80,8 @@ pub struct TestbedRecording {
     tf: MessageChannel<FrameTransforms>,
     numeric: RateGrid,
     display: RateGrid,
+    /// The `display → world` rotation (x, y, z, w) when not the plain y-up turn.
+    display_rotation: Option<[f64; 4]>,
 }
 
 fn color(role: FrameRole) -> Color {
@@ -217,6 +219,7 @@ impl TestbedRecording {
             tf,
             numeric: RateGrid::new(numeric_rate_hz, dt_s),
             display: RateGrid::new(display_rate_hz, dt_s),
+            display_rotation: None,
         })
     }
 
@@ -232,6 +235,16 @@ impl TestbedRecording {
     /// Whether step `step` falls on the display rate.
     pub fn wants_display(&self, step: u64) -> bool {
         self.display.wants(step)
+    }
+
+    /// Show the machine on a deck inclined by `alpha_rad` (the discharge end, +x,
+    /// lower): the `display → world` transform turns the machine's axes by −α about z
+    /// before the y-up to z-up turn.
+    pub fn set_deck_inclination(&mut self, alpha_rad: f64) {
+        use nalgebra::{UnitQuaternion, Vector3 as V};
+        let q = UnitQuaternion::from_axis_angle(&V::x_axis(), std::f64::consts::FRAC_PI_2)
+            * UnitQuaternion::from_axis_angle(&V::z_axis(), -alpha_rad);
+        self.display_rotation = Some([q.i, q.j, q.k, q.w]);
     }
 
     /// Log the scene and transforms of `bodies` at time `t_s`.
@@ -253,11 +266,14 @@ impl TestbedRecording {
                 y: 0.0,
                 z: 0.0,
             }),
-            rotation: Some(Quaternion {
-                x: half,
-                y: 0.0,
-                z: 0.0,
-                w: half,
+            rotation: Some(match self.display_rotation {
+                Some([x, y, z, w]) => Quaternion { x, y, z, w },
+                None => Quaternion {
+                    x: half,
+                    y: 0.0,
+                    z: 0.0,
+                    w: half,
+                },
             }),
         });
         for (role, kin, geom) in bodies {

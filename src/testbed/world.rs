@@ -18,6 +18,9 @@ use crate::scenario::Scenario;
 use crate::spring::ShearSpring;
 use crate::trace::Trace;
 
+/// The 3D machine's topic: [`channels::FRAMES_3D`] and the traced points' channels,
+/// at `numeric_rate_hz`.
+pub const FRAMES_3D_TOPIC: &str = "/frames_3d";
 /// Gap between the ground slab's top and the main frame's bottom in the scene, m.
 const GROUND_GAP_M: f64 = 0.4;
 /// Most trace samples reserved up front (longer runs grow the trace as they go).
@@ -440,9 +443,22 @@ impl Testbed {
         meta: &Metadata,
     ) -> Result<(), TestbedError> {
         let c = &self.config;
-        let rec =
+        let mut rec =
             TestbedRecording::create(path, meta, self.dt_s, c.numeric_rate_hz, c.display_rate_hz)?;
-        self.world.non_send_mut::<RecordingSlot>().recording = Some(rec);
+        let mut frames_3d = None;
+        if let Some(f3) = self.world.get_resource::<super::resources::Frames3dState>() {
+            let names: Vec<&str> = f3.machine.points.iter().map(|p| p.name.as_str()).collect();
+            let list = channels::frames_3d(&names);
+            let fields: Vec<(&str, &str)> = list[channels::ALL.len()..]
+                .iter()
+                .map(|(n, u)| (n.as_str(), u.as_str()))
+                .collect();
+            frames_3d = Some(rec.add_scalars(FRAMES_3D_TOPIC, "Frames3d", &fields)?);
+            rec.set_deck_inclination(c.frames_3d.deck_inclination_deg.to_radians());
+        }
+        let slot = &mut *self.world.non_send_mut::<RecordingSlot>();
+        slot.recording = Some(rec);
+        slot.frames_3d = frames_3d;
         Ok(())
     }
 
