@@ -289,6 +289,10 @@ pub fn initial_x0_m(policy: &X0Policy) -> f64 {
     }
 }
 
+fn rotation_matrices(states: &[BodyState; 2]) -> [Matrix3<f64>; 2] {
+    [0, 1].map(|i| *states[i].rotation.to_rotation_matrix().matrix())
+}
+
 /// A rotation matrix's rotation vector (axis × angle).
 pub fn rotation_vector(q: &UnitQuaternion<f64>) -> Vector3<f64> {
     q.scaled_axis()
@@ -573,8 +577,25 @@ impl Machine3d {
         states: &[BodyState; 2],
         e: &Element,
     ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>) {
-        let (pa, va) = self.material_point(states, e.a, &e.point_m);
-        let (pb, vb) = self.material_point(states, e.b, &e.point_m);
+        self.deflection_with(states, &rotation_matrices(states), e)
+    }
+
+    fn deflection_with(
+        &self,
+        states: &[BodyState; 2],
+        rot: &[Matrix3<f64>; 2],
+        e: &Element,
+    ) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+        let point = |body: Body| match body.index() {
+            None => (e.point_m, Vector3::zeros()),
+            Some(i) => {
+                let s = &states[i];
+                let r = rot[i] * (e.point_m - self.frames[i].com_m);
+                (s.com_m + r, s.velocity_m_s + s.angvel_rad_s.cross(&r))
+            }
+        };
+        let (pa, va) = point(e.a);
+        let (pb, vb) = point(e.b);
         (pb - pa, vb - va, pa, pb)
     }
 
@@ -612,8 +633,9 @@ impl Machine3d {
                 out.torque_n_m[i] += (at - states[i].com_m).cross(&f);
             }
         };
+        let rot = rotation_matrices(states);
         for e in &self.elements {
-            let (d, dd, pa, pb) = self.deflection(states, e);
+            let (d, dd, pa, pb) = self.deflection_with(states, &rot, e);
             let mut f = e.stiffness * d + e.damping * dd;
             if let (Some(s), ElementKind::Shear(i)) = (e.shear, e.kind) {
                 f += s.direction * (s.static_stiffness_n_per_m * s.static_deflection_m + rss_n[i]);
@@ -634,11 +656,21 @@ impl Machine3d {
 
     /// Dynamic deflections along the shear direction of every shear spring, m.
     pub fn shear_deflections(&self, states: &[BodyState; 2]) -> Vec<f64> {
-        self.elements
-            .iter()
-            .filter(|e| e.shear.is_some())
-            .map(|e| self.shear_deflection(e, &self.deflection(states, e).0))
-            .collect()
+        let mut out = Vec::with_capacity(self.elements.len());
+        self.shear_deflections_into(states, &mut out);
+        out
+    }
+
+    /// [`shear_deflections`](Self::shear_deflections) into `out` (cleared first).
+    pub fn shear_deflections_into(&self, states: &[BodyState; 2], out: &mut Vec<f64>) {
+        let rot = rotation_matrices(states);
+        out.clear();
+        out.extend(
+            self.elements
+                .iter()
+                .filter(|e| e.shear.is_some())
+                .map(|e| self.shear_deflection(e, &self.deflection_with(states, &rot, e).0)),
+        );
     }
 
     /// The 12 generalized forces (force, torque per frame) with the RSS linear at

@@ -81,4 +81,8 @@ pub struct Frames3dState {
     pub extra: Vec<f64>,
     /// The support and panel elements' x forces at the equilibrium (subtracted).
     pub static_x_n: (f64, f64),
+    /// Scratch: the shear springs' dynamic deflections of the step, m.
+    pub deflections: Vec<f64>,
+    /// Scratch: their RSS forces, N.
+    pub rss: Vec<f64>,
 }

@@ -317,12 +317,16 @@ pub fn frames_3d_forces(
     clock: Res<StepClock>,
     mut phys: ResMut<Physics>,
     mut state: ResMut<super::resources::Frames3dState>,
+    sink: Res<TraceSink>,
+    slot: NonSend<RecordingSlot>,
 ) {
     let st = &mut *state;
     let states = frames_3d_states(&phys, &st.handles);
-    let x = st.machine.shear_deflections(&states);
+    let mut x = std::mem::take(&mut st.deflections);
+    st.machine.shear_deflections_into(&states, &mut x);
     let mut sum = SpringForce::default();
-    let mut rss = Vec::with_capacity(x.len());
+    let mut rss = std::mem::take(&mut st.rss);
+    rss.clear();
     for (spring, xi) in st.springs.iter_mut().zip(&x) {
         let f = if clock.step == 0 {
             spring.trial(*xi)
@@ -336,6 +340,8 @@ pub fn frames_3d_forces(
     }
     let t = clock.time_s();
     let f = st.machine.forces(&states, t, &rss);
+    st.deflections = x;
+    st.rss = rss;
     for (i, h) in st.handles.iter().enumerate() {
         if let Some(rb) = phys.0.bodies.get_mut(*h) {
             rb.add_force(glam3(f.force_n[i]), false);
@@ -360,6 +366,16 @@ pub fn frames_3d_forces(
         support - st.static_x_n.0,
         st.springs.first().map(|s| s.x0_m()).unwrap_or(0.0),
     ];
+    // The 12 displacements and the points only on the steps the trace or the
+    // recording samples.
+    let wanted = clock.step % sink.every == 0
+        || slot
+            .recording
+            .as_ref()
+            .is_some_and(|r| r.wants_numeric(clock.step));
+    if !wanted {
+        return;
+    }
     st.extra.clear();
     st.extra
         .extend_from_slice(&st.machine.displacements(&states));

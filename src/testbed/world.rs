@@ -255,6 +255,8 @@ impl Testbed {
                 forces: [0.0; 7],
                 extra: Vec::new(),
                 static_x_n: static_x,
+                deflections: Vec::new(),
+                rss: Vec::new(),
             });
             let schedule = Self::schedule(true);
             return Ok(Self {
