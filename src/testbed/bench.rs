@@ -1,5 +1,7 @@
 //! Speed figures of the testbed for `flipflow bench`: steps per second of the frames
-//! world (x_only, 70 rad/s, defaults), with and without an MCAP recording.
+//! world (x_only, 70 rad/s, defaults), with and without an MCAP recording, and of the
+//! same world with both frames free in six degrees of freedom (`x_only: false`, the
+//! default 3D mounts: 4 supports, 24 shear springs, the panel element).
 
 use crate::engine::RunOptions;
 
@@ -37,6 +39,9 @@ pub fn bench_figures() -> Vec<Figure> {
     let bare = steps_per_s(&scenario, None);
     let recorded = steps_per_s(&scenario, Some(&path));
     let _ = std::fs::remove_dir_all(&dir);
+    let mut free = scenario.clone();
+    free.testbed.x_only = false;
+    let free_steps = steps_per_s(&free, None);
     vec![
         Figure::new(
             "testbed: frames world, x_only, no recording",
@@ -49,6 +54,18 @@ pub fn bench_figures() -> Vec<Figure> {
             recorded,
             "steps/s",
             "",
+        ),
+        Figure::new(
+            "testbed: frames world, 3D (x_only false), no recording",
+            free_steps,
+            "steps/s",
+            "",
+        ),
+        Figure::new(
+            "testbed: 3D over x_only steps/s",
+            free_steps / bare,
+            "×",
+            "≥ 0.5",
         ),
     ]
 }

@@ -273,10 +273,12 @@ fn box_inertia(m: f64, s: [f64; 3]) -> [f64; 3] {
 
 /// Why a 3D machine cannot be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{field}: {reason}")]
+#[error("{field} = {value}: {reason}")]
 pub struct Machine3dError {
     /// The field path.
     pub field: String,
+    /// The offending value.
+    pub value: String,
     /// What is wrong and how to fix it.
     pub reason: String,
 }
@@ -305,8 +307,9 @@ impl Machine3d {
         let tb = &scenario.testbed;
         let f3: &Frames3d = &tb.frames_3d;
         let m = &scenario.machine;
-        let err = |field: &str, reason: String| Machine3dError {
+        let err = |field: &str, value: String, reason: String| Machine3dError {
             field: format!("testbed.frames_3d.{field}"),
+            value,
             reason,
         };
         let frame = |mass: f64,
@@ -436,6 +439,7 @@ impl Machine3d {
         if total != ss.count {
             return Err(err(
                 "shear_rows",
+                format!("{total} springs"),
                 format!(
                     "the rows hold {total} shear springs but machine.shear_springs.count is {}; make them agree",
                     ss.count
@@ -743,6 +747,7 @@ impl Machine3d {
             let k = self.stiffness_at(&states, k0);
             let step = k.lu().solve(&r).ok_or_else(|| Machine3dError {
                 field: "testbed.frames_3d.supports".into(),
+                value: "a singular stiffness".into(),
                 reason: "the machine has no static equilibrium: its stiffness matrix is \
                          singular (give the supports stiffness in every direction)"
                     .into(),
@@ -758,6 +763,7 @@ impl Machine3d {
         if residual > 1e-8 * weight {
             return Err(Machine3dError {
                 field: "testbed.frames_3d".into(),
+                value: format!("residual {residual:.3e} N"),
                 reason: format!(
                     "the static equilibrium did not converge (residual {residual:.3e} N against a weight of {weight:.3e} N); check the supports' stiffness"
                 ),

@@ -190,7 +190,7 @@ impl Testbed {
                 super::machine3d::Machine3d::new(scenario).map_err(|e| TestbedError::Invalid {
                     file: origin.clone(),
                     field: e.field,
-                    value: "-".into(),
+                    value: e.value,
                     reason: e.reason,
                 })?,
             )

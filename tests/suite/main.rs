@@ -39,6 +39,7 @@ mod lumped_fractional;
 mod lumped_linear;
 mod lumped_motion_class;
 mod lumped_newmark_order;
+mod machine_3d_cli;
 mod machine_cli;
 mod machine_coupling;
 mod material_csv;
