@@ -57,10 +57,10 @@ pub fn clear_forces(mut phys: ResMut<Physics>, bodies: Query<&BodyLink>) {
 }
 
 fn add_x_force(phys: &mut Physics, links: &Query<&BodyLink>, body: Entity, force_n: f64) {
-    if let Ok(link) = links.get(body) {
-        if let Some(rb) = phys.0.bodies.get_mut(link.0) {
-            rb.add_force(Vector::new(force_n, 0.0, 0.0), false);
-        }
+    if let Ok(link) = links.get(body)
+        && let Some(rb) = phys.0.bodies.get_mut(link.0)
+    {
+        rb.add_force(Vector::new(force_n, 0.0, 0.0), false);
     }
 }
 
@@ -245,7 +245,7 @@ pub fn record(
         sample[4..].copy_from_slice(&f3.forces);
     }
     let t = clock.time_s();
-    if clock.step % sink.every == 0 {
+    if clock.step.is_multiple_of(sink.every) {
         match &frames_3d {
             Some(f3) => {
                 let mut all = sample.to_vec();
@@ -368,7 +368,7 @@ pub fn frames_3d_forces(
     ];
     // The 12 displacements and the points only on the steps the trace or the
     // recording samples.
-    let wanted = clock.step % sink.every == 0
+    let wanted = clock.step.is_multiple_of(sink.every)
         || slot
             .recording
             .as_ref()

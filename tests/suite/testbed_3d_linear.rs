@@ -215,10 +215,10 @@ fn forced_response_matches_the_frequency_domain_solution() {
         for (k, dir) in ["x", "y", "z"].iter().enumerate() {
             let c = tr.channel(&format!("{}_{dir}_m", p.name)).unwrap();
             let (mut a, mut bs) = (0.0, 0.0);
-            for i in start..start + n {
-                let wt = omega * tr.time_s[i];
-                a += c[i] * wt.cos();
-                bs += c[i] * wt.sin();
+            for (ci, ti) in c[start..start + n].iter().zip(&tr.time_s[start..start + n]) {
+                let wt = omega * ti;
+                a += ci * wt.cos();
+                bs += ci * wt.sin();
             }
             let got = (2.0 / n as f64) * a.hypot(bs);
             let w = want[k].norm();
