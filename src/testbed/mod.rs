@@ -19,6 +19,14 @@
 //! With `x_only` (`LockedAxes`: no y, z translation, no rotation) the bodies obey
 //! (m1+m2)ẍ1 + m2ẍ2 + c1ẋ1 + k1x1 = F0 cos ωt and m2(ẍ1+ẍ2) + F = 0: exactly Eq. 18.
 //!
+//! ## Three dimensions
+//! With `x_only: false` both frames are free in six degrees of freedom and the
+//! force generators above are replaced by one system, `frames_3d_forces`: every
+//! element at its mount points (supports, one RSS per shear spring, the panel
+//! element), the exciter along its direction through its point, gravity on the
+//! inclined deck; the frames start at the static equilibrium [`machine3d`] solves
+//! (docs/machine_3d.md).
+//!
 //! ## Integration
 //! rapier3d-f64 0.36 (the f64 build of rapier 0.36): the support springs are stiff
 //! (k1 = 3.6e6 N/m) while x1 is a fraction of a millimetre, and the comparison with
