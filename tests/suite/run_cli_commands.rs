@@ -77,10 +77,15 @@ fn bad_input_fails_with_a_clear_error_and_no_file() {
         &["frames.ron", "testbed.dt_s", "-0.0001"],
     );
     run_fails(
-        "x_only_off",
+        "x_only_off_steep_deck",
         None,
-        &["--set", "testbed.x_only=false"],
-        &["testbed.x_only", "x_only: true"],
+        &[
+            "--set",
+            "testbed.x_only=false",
+            "--set",
+            "testbed.frames_3d.deck_inclination_deg=60",
+        ],
+        &["testbed.frames_3d.deck_inclination_deg", "60", "(-45, 45)"],
     );
     run_fails(
         "duration",
