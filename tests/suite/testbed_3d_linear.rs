@@ -8,8 +8,9 @@
 //! - energy (damping and excitation off): kinetic + elastic + gravitational energy is
 //!   conserved within 0.1 % of the vibration energy over 10 s;
 //! - forced response (damping on, a linear exciter at β = 35° through a point offset
-//!   from the centre of mass): the steady amplitudes of three points in three
-//!   directions equal the frequency-domain solution (K − ω²M + iωC)X = F within 1 %.
+//!   from the centre of mass, and a circular one through the same point): the steady
+//!   amplitudes of three points in three directions equal the frequency-domain
+//!   solution (K − ω²M + iωC)X = F within 1 %.
 //!
 //! The world is `worlds/frames.ron` with its default geometry: the floating frame sits
 //! 0.75 m above the main frame, so x couples with pitch and every mode is a mixture.
@@ -188,7 +189,19 @@ fn energy_is_conserved_without_damping_and_excitation() {
 
 #[test]
 fn forced_response_matches_the_frequency_domain_solution() {
-    let s = linear_world(true, true);
+    forced_response(linear_world(true, true));
+}
+
+#[test]
+fn circular_exciter_response_matches_the_frequency_domain_solution() {
+    let mut s = linear_world(true, true);
+    s.testbed.frames_3d.exciter.kind = flipflow::scenario::ExciterKind::Circular;
+    forced_response(s);
+}
+
+/// The steady amplitudes of the traced points in x, y, z against the frequency-domain
+/// solution, within 1 %.
+fn forced_response(s: Scenario) {
     let (m3, lin, _, _, _) = linear_machine(&s).unwrap();
     let omega = s.machine.exciter.omega_rad_s;
     let x = lin.response(omega).unwrap();
