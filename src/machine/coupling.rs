@@ -12,10 +12,10 @@ use crate::testbed::components::{BodyLink, ElementForce, Kinematics};
 use crate::testbed::resources::{Physics, RecordingSlot, StepClock};
 
 fn apply_x(phys: &mut Physics, links: &Query<&BodyLink>, body: Entity, force_n: f64) {
-    if let Ok(link) = links.get(body) {
-        if let Some(rb) = phys.0.bodies.get_mut(link.0) {
-            rb.add_force(Vector::new(force_n, 0.0, 0.0), false);
-        }
+    if let Ok(link) = links.get(body)
+        && let Some(rb) = phys.0.bodies.get_mut(link.0)
+    {
+        rb.add_force(Vector::new(force_n, 0.0, 0.0), false);
     }
 }
 

@@ -51,7 +51,7 @@ pub(super) fn deck_screen(clock: Res<StepClock>, mut deck: ResMut<DeckState>) {
             world.remove_body_with_colliders(h, true);
         }
     }
-    if (clock.step + 1) % deck.screening_every == 0 {
+    if (clock.step + 1).is_multiple_of(deck.screening_every) {
         deck.screening.sample(t_next);
     }
 }
