@@ -44,6 +44,20 @@ impl SignalComparison {
     }
 }
 
+/// The 3D machine's motion projected on the excitation direction (at β to the deck, in
+/// its x–y plane), against the lumped model: Eq. 18 is the machine projected on that
+/// line, so these rows show how far the 3D machine departs from it there.
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
+pub struct LineComparison {
+    /// The excitation direction's angle β to the deck, degrees.
+    pub angle_deg: f64,
+    /// The main frame's centre of mass along the line against the lumped x1.
+    pub x1: SignalComparison,
+    /// The floating frame's centre of mass relative to the main frame's, along the line,
+    /// against the lumped x2.
+    pub x2: SignalComparison,
+}
+
 /// The comparison of x1 and x2.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct Comparison {
@@ -59,6 +73,9 @@ pub struct Comparison {
     pub steady_cycles: usize,
     /// Whether both runs met the settle criterion.
     pub settled: bool,
+    /// For a 3D testbed (`testbed.x_only: false`): the motion along the excitation line.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub along_excitation: Option<LineComparison>,
 }
 
 impl Comparison {
@@ -107,7 +124,7 @@ pub fn compare_traces(
         settled: wl.settled && wt.settled,
         start_s: first as f64 * period,
     };
-    let signal = |name: &str| -> Result<SignalComparison, TestbedError> {
+    let signal_of = |tb: &Trace, name: &str| -> Result<SignalComparison, TestbedError> {
         let over_common = |trace: &Trace, bounds| -> Result<_, TestbedError> {
             let x = channel(trace, name)?;
             Ok(amplitudes(
@@ -119,7 +136,7 @@ pub fn compare_traces(
                 a.amplitude,
             ))
         };
-        let (l, t) = (over_common(lumped, bl)?, over_common(testbed, bt)?);
+        let (l, t) = (over_common(lumped, bl)?, over_common(tb, bt)?);
         Ok(SignalComparison {
             lumped_amplitude_m: l.steady_mean,
             testbed_amplitude_m: t.steady_mean,
@@ -127,14 +144,42 @@ pub fn compare_traces(
             testbed_phase_deg: t.phase_lag_deg,
         })
     };
+    let along_excitation = match (scenario.testbed.x_only, along_line(scenario, testbed)) {
+        (false, Some(line)) => Some(LineComparison {
+            angle_deg: scenario.testbed.frames_3d.exciter.angle_deg,
+            x1: signal_of(&line, channels::X1)?,
+            x2: signal_of(&line, channels::X2)?,
+        }),
+        _ => None,
+    };
     Ok(Comparison {
         omega_rad_s: omega,
-        x1: signal(channels::X1)?,
-        x2: signal(channels::X2)?,
+        x1: signal_of(testbed, channels::X1)?,
+        x2: signal_of(testbed, channels::X2)?,
         first_steady_cycle: common.first_cycle,
         steady_cycles: common.cycles,
         settled: common.settled,
+        along_excitation,
     })
+}
+
+/// A 3D trace's centre-of-mass displacements projected on the excitation direction, as
+/// a trace with channels x1 (main frame) and x2 (floating relative to main); `None`
+/// when the trace has no 3D channels.
+fn along_line(scenario: &Scenario, testbed: &Trace) -> Option<Trace> {
+    let beta = scenario.testbed.frames_3d.exciter.angle_deg.to_radians();
+    let (c, s) = (beta.cos(), beta.sin());
+    let [mx, my, fx, fy] =
+        ["main_x_m", "main_y_m", "floating_x_m", "floating_y_m"].map(|n| testbed.channel(n));
+    let (mx, my, fx, fy) = (mx?, my?, fx?, fy?);
+    let mut line = Trace::new(&[(channels::X1, "m"), (channels::X2, "m")]);
+    line.reserve(testbed.len());
+    for (i, &t) in testbed.time_s.iter().enumerate() {
+        let x1 = mx[i] * c + my[i] * s;
+        let x2 = (fx[i] - mx[i]) * c + (fy[i] - my[i]) * s;
+        line.push(t, &[x1, x2]);
+    }
+    Some(line)
 }
 
 /// Run the lumped model and the testbed on `scenario` and compare them.

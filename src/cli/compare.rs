@@ -108,6 +108,15 @@ pub fn run(args: CompareArgs) -> anyhow::Result<()> {
         println!("                    lumped        testbed       difference");
         row("x1", &c.x1);
         row("x2", &c.x2);
+        if let Some(line) = &c.along_excitation {
+            println!(
+                "3D machine: x1, x2 above are the frames' box centres along the deck; along the \
+                 excitation line (β = {}°), centres of mass:",
+                line.angle_deg
+            );
+            row("x1", &line.x1);
+            row("x2", &line.x2);
+        }
     }
     for (name, s) in [("x1", &c.x1), ("x2", &c.x2)] {
         if s.amplitude_diff_pct().abs() > args.tolerance_pct {

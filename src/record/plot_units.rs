@@ -28,8 +28,8 @@ pub struct PlotField {
 }
 
 /// The `/plot` field of the SI channel `name` in `unit`: metres (`*_m`, `m`) as
-/// millimetres (`*_mm`), newtons (`*_n`, `N`) as kilonewtons (`*_kn`); any other
-/// channel unchanged.
+/// millimetres (`*_mm`), newtons (`*_n`, `N`) as kilonewtons (`*_kn`), radians
+/// (`*_rad`, `rad`) as milliradians (`*_mrad`); any other channel unchanged.
 pub fn plot_field(name: &str, unit: &str) -> PlotField {
     let convert = |suffix: &str, to: &str, new_unit: &str, scale: f64| {
         name.strip_suffix(suffix).map(|stem| PlotField {
@@ -41,6 +41,7 @@ pub fn plot_field(name: &str, unit: &str) -> PlotField {
     let converted = match unit {
         "m" => convert("_m", "_mm", "mm", 1e3),
         "N" => convert("_n", "_kn", "kN", 1e-3),
+        "rad" => convert("_rad", "_mrad", "mrad", 1e3),
         _ => None,
     };
     converted.unwrap_or_else(|| PlotField {
@@ -50,7 +51,8 @@ pub fn plot_field(name: &str, unit: &str) -> PlotField {
     })
 }
 
-/// The `/trace` and `/plot` channels of one recording.
+/// A numeric topic in SI units and its plot-unit copy: `/trace` and `/plot` of one
+/// recording ([`add`](Self::add)), or any other such pair ([`add_pair`](Self::add_pair)).
 #[derive(Debug, Clone)]
 pub struct TraceTopics {
     trace: ScalarChannel,
@@ -66,13 +68,29 @@ impl TraceTopics {
         trace_message: &str,
         fields: &[(&str, &str)],
     ) -> Result<Self, RecordError> {
-        let trace = rec.add_scalar_channel(super::TRACE_TOPIC, trace_message, fields)?;
+        Self::add_pair(
+            rec,
+            (super::TRACE_TOPIC, trace_message),
+            (PLOT_TOPIC, PLOT_MESSAGE),
+            fields,
+        )
+    }
+
+    /// Add the SI topic `si` = (topic, message name) with `fields` and its plot-unit
+    /// copy `plot` = (topic, message name) to `rec`.
+    pub fn add_pair(
+        rec: &mut McapRecorder,
+        si: (&str, &str),
+        plot: (&str, &str),
+        fields: &[(&str, &str)],
+    ) -> Result<Self, RecordError> {
+        let trace = rec.add_scalar_channel(si.0, si.1, fields)?;
         let plot_fields: Vec<PlotField> = fields.iter().map(|(n, u)| plot_field(n, u)).collect();
         let pairs: Vec<(&str, &str)> = plot_fields
             .iter()
             .map(|f| (f.name.as_str(), f.unit.as_str()))
             .collect();
-        let plot = rec.add_scalar_channel(PLOT_TOPIC, PLOT_MESSAGE, &pairs)?;
+        let plot = rec.add_scalar_channel(plot.0, plot.1, &pairs)?;
         Ok(Self {
             trace,
             plot,
@@ -119,6 +137,11 @@ mod tests {
         assert_eq!(
             (v.name.as_str(), v.unit.as_str(), v.scale),
             ("v2_m_s", "m/s", 1.0)
+        );
+        let r = plot_field("main_rx_rad", "rad");
+        assert_eq!(
+            (r.name.as_str(), r.unit.as_str(), r.scale),
+            ("main_rx_mrad", "mrad", 1e3)
         );
         // A name without the unit's suffix is not renamed (and so not rescaled).
         assert_eq!(plot_field("gap", "m").scale, 1.0);

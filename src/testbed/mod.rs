@@ -67,4 +67,4 @@ pub use crate::scenario::{DEFAULT_STEPS_PER_PERIOD, MIN_TESTBED_STEPS_PER_PERIOD
 pub use bench::bench_figures;
 pub use error::TestbedError;
 pub use systems::StepSet;
-pub use world::{FRAMES_3D_TOPIC, Testbed, TestbedRun, simulate, steps_for};
+pub use world::{FRAMES_3D_TOPIC, PLOT_3D_TOPIC, Testbed, TestbedRun, simulate, steps_for};

@@ -354,6 +354,28 @@ impl TestbedRecording {
         self.numeric.wants(step)
     }
 
+    /// Add a numeric topic in SI units and its plot-unit copy (`si`, `plot`: topic and
+    /// message name each), for worlds that log more than the frames' `/trace`.
+    pub fn add_scalar_pair(
+        &mut self,
+        si: (&str, &str),
+        plot: (&str, &str),
+        fields: &[(&str, &str)],
+    ) -> Result<TraceTopics, RecordError> {
+        TraceTopics::add_pair(&mut self.rec, si, plot, fields)
+    }
+
+    /// Log one sample (SI values) of a pair made by
+    /// [`add_scalar_pair`](Self::add_scalar_pair) on both its topics.
+    pub fn log_scalar_pair(
+        &mut self,
+        pair: &mut TraceTopics,
+        t_s: f64,
+        values: &[f64],
+    ) -> Result<(), RecordError> {
+        pair.log(&mut self.rec, t_s, values)
+    }
+
     /// Log one sample of a topic made by [`add_scalars`](Self::add_scalars).
     pub fn log_scalars(
         &mut self,

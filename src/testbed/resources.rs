@@ -59,8 +59,9 @@ pub struct RecordingSlot {
     pub recording: Option<TestbedRecording>,
     /// The first error of a system (recording or divergence); the run stops on it.
     pub error: Option<TestbedError>,
-    /// The 3D machine's `/frames_3d` topic, when the run records one.
-    pub frames_3d: Option<crate::record::ScalarChannel>,
+    /// The 3D machine's `/frames_3d` topic and its plot-unit copy `/plot_3d`, when the
+    /// run records them.
+    pub frames_3d: Option<crate::record::TraceTopics>,
 }
 
 /// The 3D machine (`testbed.x_only: false`): its model, the frames' rapier bodies, one

@@ -258,10 +258,10 @@ pub fn record(
     let slot = &mut *slot;
     if let Some(rec) = slot.recording.as_mut() {
         let mut r = rec.log_numeric(clock.step, t, &sample);
-        if let (true, Some(ch), Some(f3)) = (r.is_ok(), slot.frames_3d, &frames_3d)
+        if let (true, Some(pair), Some(f3)) = (r.is_ok(), slot.frames_3d.as_mut(), &frames_3d)
             && rec.wants_numeric(clock.step)
         {
-            r = rec.log_scalars(ch, t, &f3.extra);
+            r = rec.log_scalar_pair(pair, t, &f3.extra);
         }
         if r.is_ok() && rec.wants_display(clock.step) {
             let bodies: Vec<_> = frames.iter().collect();

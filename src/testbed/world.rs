@@ -21,6 +21,8 @@ use crate::trace::Trace;
 /// The 3D machine's topic: [`channels::FRAMES_3D`] and the traced points' channels,
 /// at `numeric_rate_hz`.
 pub const FRAMES_3D_TOPIC: &str = "/frames_3d";
+/// The plot-unit copy of [`FRAMES_3D_TOPIC`] (mm, mrad), which the 3D layout plots.
+pub const PLOT_3D_TOPIC: &str = "/plot_3d";
 /// Gap between the ground slab's top and the main frame's bottom in the scene, m.
 const GROUND_GAP_M: f64 = 0.4;
 /// Most trace samples reserved up front (longer runs grow the trace as they go).
@@ -455,7 +457,11 @@ impl Testbed {
                 .iter()
                 .map(|(n, u)| (n.as_str(), u.as_str()))
                 .collect();
-            frames_3d = Some(rec.add_scalars(FRAMES_3D_TOPIC, "Frames3d", &fields)?);
+            frames_3d = Some(rec.add_scalar_pair(
+                (FRAMES_3D_TOPIC, "Frames3d"),
+                (PLOT_3D_TOPIC, "Plot3d"),
+                &fields,
+            )?);
             rec.set_deck_inclination(c.frames_3d.deck_inclination_deg.to_radians());
         }
         let slot = &mut *self.world.non_send_mut::<RecordingSlot>();

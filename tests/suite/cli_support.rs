@@ -228,8 +228,8 @@ fn python(program: &str, args: &[&Path]) -> String {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         !err.contains("No module named"),
-        "the independent reader needs Python's mcap packages: pip install mcap==1.6.0 \
-         mcap-protobuf-support==0.6.0 protobuf==7.37.0 ({err})"
+        "the independent reader needs Python's mcap packages: \
+         python3 -m pip install -r scripts/requirements.txt ({err})"
     );
     assert!(o.status.success(), "python failed: {err}");
     String::from_utf8_lossy(&o.stdout).into_owned()
@@ -248,8 +248,8 @@ pub fn check_mcap(path: &Path) -> serde_json::Value {
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         !err.contains("No module named"),
-        "the independent reader needs Python's mcap packages: pip install mcap==1.6.0 \
-         mcap-protobuf-support==0.6.0 protobuf==7.37.0 ({err})"
+        "the independent reader needs Python's mcap packages: \
+         python3 -m pip install -r scripts/requirements.txt ({err})"
     );
     assert!(
         o.status.success() && out.contains("check_mcap: OK"),

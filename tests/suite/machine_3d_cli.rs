@@ -108,7 +108,7 @@ fn run_reports_points_in_three_directions_and_records_the_3d_topic() {
         "{feed} vs {discharge}"
     );
     let topics = mcap_topics(&out);
-    for t in ["/trace", "/plot", "/scene", "/tf", "/frames_3d"] {
+    for t in ["/trace", "/plot", "/scene", "/tf", "/frames_3d", "/plot_3d"] {
         assert!(topics.iter().any(|x| x == t), "{t} missing from {topics:?}");
     }
 }

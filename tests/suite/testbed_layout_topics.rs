@@ -35,6 +35,11 @@ fn cases() -> Vec<Case> {
             subject: &["panel", "particles"],
         },
         Case {
+            layout: "flipflow_3d",
+            recording: || record_testbed("worlds/machine_3d.ron", None, 4000),
+            subject: &["ground", "main_frame", "floating_frame"],
+        },
+        Case {
             layout: "flipflow_lumped",
             recording: record_lumped,
             subject: &[],

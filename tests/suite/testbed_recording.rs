@@ -1,5 +1,6 @@
 //! Contract: a testbed recording holds its topics at the documented rates (the k-th
 //! message the first step at or after k / rate), `/plot` is `/trace` in mm and kN
+//! (and the 3D machine's `/plot_3d` its `/frames_3d` in mm and mrad)
 //! sample for sample, and every topic has at most one message per time, so the last
 //! message of each topic before a seek shows the whole scene: frames, panel and
 //! particles together.
@@ -80,13 +81,39 @@ fn the_frames_recording_keeps_its_rates_and_plot_units() {
         ],
     );
     // /plot is /trace scaled, field by field.
-    let summary = mcap::Summary::read(&bytes).unwrap().unwrap();
+    let checked = plot_copy_checked(&bytes, "/trace", "/plot", &[1e3, 1e-3, 1.0]);
+    assert_eq!(checked, expected(1000.0, dt, steps));
+}
+
+#[test]
+fn the_3d_recording_plots_its_points_and_rotations_in_mm_and_mrad() {
+    let (bytes, dt, steps) = record_world("worlds/machine_3d.ron", None, 0.2);
+    check_rates(
+        &bytes,
+        dt,
+        steps,
+        &[
+            ("/frames_3d", 1000.0),
+            ("/plot_3d", 1000.0),
+            ("/plot", 1000.0),
+        ],
+    );
+    // /plot_3d is /frames_3d scaled: metres to mm, radians to mrad.
+    let checked = plot_copy_checked(&bytes, "/frames_3d", "/plot_3d", &[1e3]);
+    assert_eq!(checked, expected(1000.0, dt, steps));
+}
+
+/// Check that every message of `plot_topic` is the message of `si_topic` at the same
+/// time, field by field times `record::plot_field`'s scale, bit for bit, and that the
+/// scales include each of `scales`; returns the number of messages checked.
+fn plot_copy_checked(bytes: &[u8], si_topic: &str, plot_topic: &str, scales_seen: &[f64]) -> usize {
+    let summary = mcap::Summary::read(bytes).unwrap().unwrap();
     let schema = |topic: &str| {
         let ch = summary
             .channels
             .values()
             .find(|c| c.topic == topic)
-            .unwrap();
+            .unwrap_or_else(|| panic!("no {topic}"));
         let s = ch.schema.as_ref().unwrap();
         let fields = record::fields_of_descriptor_set(&s.name, &s.data).unwrap();
         let pairs: Vec<(String, String)> = fields
@@ -95,7 +122,18 @@ fn the_frames_recording_keeps_its_rates_and_plot_units() {
             .collect();
         pairs
     };
-    let (trace_fields, plot_fields) = (schema("/trace"), schema("/plot"));
+    let (trace_fields, plot_fields) = (schema(si_topic), schema(plot_topic));
+    for ((tf, tu), (pf, pu)) in trace_fields.iter().zip(&plot_fields) {
+        let want = record::plot_field(tf, tu);
+        assert_eq!(
+            (pf, pu),
+            (&want.name, &want.unit),
+            "{plot_topic} field of {tf}"
+        );
+        assert_ne!(pu, "m", "{plot_topic}.{pf} in metres");
+        assert_ne!(pu, "rad", "{plot_topic}.{pf} in radians");
+    }
+    assert_eq!(trace_fields.len(), plot_fields.len());
     let decode = |fields: &[(String, String)], data: &[u8]| {
         let pairs: Vec<(&str, &str)> = fields
             .iter()
@@ -105,28 +143,31 @@ fn the_frames_recording_keeps_its_rates_and_plot_units() {
         s.decode("/t", data).unwrap()
     };
     let mut rows: BTreeMap<u64, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
-    for m in mcap::MessageStream::new(&bytes).unwrap() {
+    for m in mcap::MessageStream::new(bytes).unwrap() {
         let m = m.unwrap();
         let e = rows.entry(m.log_time).or_default();
-        match m.channel.topic.as_str() {
-            "/trace" => e.0 = decode(&trace_fields, &m.data).1,
-            "/plot" => e.1 = decode(&plot_fields, &m.data).1,
-            _ => {}
+        if m.channel.topic == si_topic {
+            e.0 = decode(&trace_fields, &m.data).1;
+        } else if m.channel.topic == plot_topic {
+            e.1 = decode(&plot_fields, &m.data).1;
         }
     }
     let scales: Vec<f64> = trace_fields
         .iter()
         .map(|(f, u)| record::plot_field(f, u).scale)
         .collect();
-    assert!(scales.contains(&1e3) && scales.contains(&1e-3) && scales.contains(&1.0));
+    for s in scales_seen {
+        assert!(scales.contains(s), "no field scaled by {s} in {scales:?}");
+    }
     let mut checked = 0;
     for (trace, plot) in rows.values().filter(|(t, _)| !t.is_empty()) {
+        assert_eq!(trace.len(), plot.len());
         for ((t, p), s) in trace.iter().zip(plot).zip(&scales) {
             assert_eq!(p.to_bits(), (t * s).to_bits());
         }
         checked += 1;
     }
-    assert_eq!(checked, expected(1000.0, dt, steps));
+    checked
 }
 
 #[test]
