@@ -528,7 +528,10 @@ fn run_shard(
 /// `flipflow merge` of identification shards (`found`: complete, one study, in shard
 /// order): the fits of every shard's runs, and `identify.csv`, the traces and the
 /// figures a single run writes, into `out`.
-pub fn merge(found: &[shard::Found], out: &std::path::Path) -> anyhow::Result<Vec<PathBuf>> {
+pub fn merge(
+    found: &[shard::Found],
+    out: &std::path::Path,
+) -> anyhow::Result<super::merge::Merged> {
     let first = &found[0];
     let d0: ShardData = first.manifest.data(&first.path())?;
     let s = Scenario::from_ron_str(&d0.scenario_ron, &first.path().display().to_string())?;
@@ -600,7 +603,7 @@ pub fn merge(found: &[shard::Found], out: &std::path::Path) -> anyhow::Result<Ve
     );
     let files = write_outputs(&id, out)?;
     let rec = id.recommend(d0.recommend_for);
-    println!(
+    let result = format!(
         "{}: k_ez(n) = {}; for n = {}: --set machine.panel.stiffness_n_per_m={:.1} --set machine.panel.damping_n_s_per_m={:.2}",
         d0.origin,
         id.stiffness_fit.describe("N/m"),
@@ -608,7 +611,7 @@ pub fn merge(found: &[shard::Found], out: &std::path::Path) -> anyhow::Result<Ve
         rec.stiffness_n_per_m,
         rec.damping_n_s_per_m
     );
-    Ok(files.into_iter().map(PathBuf::from).collect())
+    Ok((files.into_iter().map(PathBuf::from).collect(), Some(result)))
 }
 
 /// One row of `identify.csv` (the chosen force's figures first, then both forces').

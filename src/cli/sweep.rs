@@ -370,7 +370,10 @@ fn write_files(
 /// `flipflow merge` of sweep shards (`found`, complete, one study, in shard order):
 /// `sweep.csv` and `sweep.png` of the whole sweep into `out`, the same bytes a single
 /// run writes (the CSV) and the same figure.
-pub fn merge(found: &[shard::Found], out: &std::path::Path) -> anyhow::Result<Vec<PathBuf>> {
+pub fn merge(
+    found: &[shard::Found],
+    out: &std::path::Path,
+) -> anyhow::Result<super::merge::Merged> {
     let n = found.len();
     let first = &found[0];
     let data: ShardData = first.manifest.data(&first.path())?;
@@ -425,5 +428,5 @@ pub fn merge(found: &[shard::Found], out: &std::path::Path) -> anyhow::Result<Ve
         }
     }
     let (csv, png) = write_files(out, &data.labels, &rows)?;
-    Ok(vec![csv, png])
+    Ok((vec![csv, png], None))
 }

@@ -153,7 +153,22 @@ fn identify_shards_merge_to_the_single_run_bit_for_bit() {
             let shard = format!("{i}/{n}");
             ok(&identify_args(s, &["--shard", &shard]));
         }
-        ok(&["merge", s]);
+        let json: serde_json::Value =
+            serde_json::from_str(&ok(&["merge", s, "--json"])).expect("merge --json");
+        assert_eq!(json["command"], "identify");
+        assert_eq!(json["shards"].as_u64(), Some(n as u64));
+        assert_eq!(json["items"].as_u64(), Some(3));
+        let wrote: Vec<&str> = json["wrote"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|f| f.as_str().unwrap())
+            .collect();
+        assert!(
+            wrote.iter().any(|f| f.ends_with("identify.csv"))
+                && wrote.iter().all(|f| Path::new(f).exists()),
+            "{wrote:?}"
+        );
         let a = without_wall_clock(&single.join("identify.csv"));
         assert_eq!(a.len(), 3, "header and two counts");
         assert_eq!(
