@@ -32,6 +32,33 @@ pub fn out_dir(out: &Option<PathBuf>, s: &Scenario) -> PathBuf {
         .unwrap_or_else(|| PathBuf::from("recordings").join(&s.name))
 }
 
+/// A `--duration` checked: a positive, finite number of seconds.
+pub fn checked_duration(duration_s: f64) -> anyhow::Result<f64> {
+    if !(duration_s.is_finite() && duration_s > 0.0) {
+        anyhow::bail!(
+            "--duration {duration_s}: the simulated duration must be a positive number of seconds"
+        );
+    }
+    Ok(duration_s)
+}
+
+/// Where `run` records: `--out`, or `recordings/<scenario name>.mcap`; `None` with
+/// `--no-record`.
+pub fn recording_path(no_record: bool, out: &Option<PathBuf>, s: &Scenario) -> Option<PathBuf> {
+    (!no_record).then(|| {
+        out.clone()
+            .unwrap_or_else(|| PathBuf::from("recordings").join(format!("{}.mcap", s.name)))
+    })
+}
+
+/// The folder a file is written in (`.` for a bare file name).
+pub fn folder_of(file: &std::path::Path) -> PathBuf {
+    file.parent()
+        .filter(|d| !d.as_os_str().is_empty())
+        .map(|d| d.to_path_buf())
+        .unwrap_or_else(|| PathBuf::from("."))
+}
+
 /// Print `value` as pretty JSON on stdout.
 pub fn print_json<T: serde::Serialize>(value: &T) -> anyhow::Result<()> {
     println!(

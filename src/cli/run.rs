@@ -13,7 +13,7 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 use clap::Args;
 
 use crate::analysis::SteadySettings;
@@ -84,21 +84,12 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
         return crate::cli::tray_run::run(&args, scenario);
     }
     let duration = args.duration.unwrap_or(scenario.solver.duration_s);
-    if !(duration.is_finite() && duration > 0.0) {
-        bail!("--duration {duration}: the simulated duration must be a positive number of seconds");
-    }
-    let out = (!args.no_record).then(|| {
-        args.out
-            .clone()
-            .unwrap_or_else(|| PathBuf::from("recordings").join(format!("{}.mcap", scenario.name)))
-    });
+    let (duration, out) = (
+        crate::cli::common::checked_duration(duration)?,
+        crate::cli::common::recording_path(args.no_record, &args.out, &scenario),
+    );
     let estimate = crate::budget::testbed_run(&scenario, duration, out.is_some());
-    let out_dir = out.as_ref().map(|p| {
-        p.parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .map(|d| d.to_path_buf())
-            .unwrap_or_else(|| PathBuf::from("."))
-    });
+    let out_dir = out.as_deref().map(crate::cli::common::folder_of);
     check_budget(&estimate, args.force, out_dir.as_deref())?;
     // Installed before the world is built and the recording opens: a signal from now
     // on finishes the recording.

@@ -4,7 +4,7 @@
 
 use std::path::PathBuf;
 
-use anyhow::{Context, bail};
+use anyhow::Context;
 
 use crate::cli::common::{check_budget, print_json};
 use crate::cli::ending;
@@ -72,21 +72,12 @@ fn estimate(
 pub fn run(args: &RunArgs, scenario: Scenario) -> anyhow::Result<()> {
     let tray = scenario.tray.clone().expect("called for a tray world");
     let duration = args.duration.unwrap_or(scenario.solver.duration_s);
-    if !(duration.is_finite() && duration > 0.0) {
-        bail!("--duration {duration}: the simulated duration must be a positive number of seconds");
-    }
-    let out = (!args.no_record).then(|| {
-        args.out
-            .clone()
-            .unwrap_or_else(|| PathBuf::from("recordings").join(format!("{}.mcap", scenario.name)))
-    });
+    let (duration, out) = (
+        crate::cli::common::checked_duration(duration)?,
+        crate::cli::common::recording_path(args.no_record, &args.out, &scenario),
+    );
     let est = estimate(&scenario, &tray, duration, out.is_some());
-    let out_dir = out.as_ref().map(|p| {
-        p.parent()
-            .filter(|d| !d.as_os_str().is_empty())
-            .map(|d| d.to_path_buf())
-            .unwrap_or_else(|| PathBuf::from("."))
-    });
+    let out_dir = out.as_deref().map(crate::cli::common::folder_of);
     check_budget(&est, args.force, out_dir.as_deref())?;
     let stop = signals::install()?;
     let what = format!("flipflow run {}", scenario.origin());

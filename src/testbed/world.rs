@@ -69,26 +69,7 @@ fn spawn_body(
         Some(m) => collider.mass(m),
         None => collider.density(0.0),
     };
-    let mut phys = world.resource_mut::<Physics>();
-    let (handle, _) = phys.0.insert(body, collider);
-    let rb = &phys.0.bodies[handle];
-    let p = rb.translation();
-    let kin = Kinematics {
-        rest_m: p,
-        x_m: 0.0,
-        v_m_s: 0.0,
-        position_m: p,
-        rotation: *rb.rotation(),
-    };
-    world
-        .spawn((
-            role,
-            BodyLink(handle),
-            BoxGeometry { size_m },
-            kin,
-            Measured(kin),
-        ))
-        .id()
+    insert_frame(world, role, body, collider, size_m)
 }
 
 /// Spawn frame `i` of the 3D machine at its static equilibrium: free in six degrees
@@ -117,6 +98,18 @@ fn spawn_body_3d(
         .translation(Vector::new(origin.x, origin.y, origin.z))
         .rotation(Vector::new(q.x, q.y, q.z))
         .can_sleep(false);
+    insert_frame(world, role, body, collider, size_m)
+}
+
+/// Insert a frame's rapier body and collider into the world's physics and spawn its
+/// entity, at rest where the body was built.
+fn insert_frame(
+    world: &mut World,
+    role: FrameRole,
+    body: RigidBodyBuilder,
+    collider: ColliderBuilder,
+    size_m: [f64; 3],
+) -> Entity {
     let mut phys = world.resource_mut::<Physics>();
     let (handle, _) = phys.0.insert(body, collider);
     let rb = &phys.0.bodies[handle];
