@@ -31,7 +31,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         ("optimize", || Ok(crate::optimize::bench_figures())),
     ];
     // Without --full, the steady DEM tray at 800 and 3 200 particles runs only when
-    // asked for (`--only dem-steady`, ~2 CPU-minutes); --full adds 12 800.
+    // asked for (`--only dem-steady`, f64 and f32 worlds, ~4 CPU-minutes); --full adds 12 800.
     let groups: Vec<Group> = if !args.full && args.only.as_deref() == Some("dem-steady") {
         vec![("dem-steady", || {
             Ok(crate::dem::bench::steady_figures(

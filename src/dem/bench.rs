@@ -363,7 +363,8 @@ pub fn thread_cpu_s() -> f64 {
 /// Periods of steady vibration the steady benchmark times (after
 /// [`TraySection::steady_from_s`](super::TraySection)).
 pub const STEADY_PERIODS: f64 = 4.0;
-/// Counts of the steady benchmark without `--full` (12 800 takes ~15 CPU-minutes).
+/// Counts of the steady benchmark without `--full` (12 800 in both builds takes ~25
+/// CPU-minutes).
 pub const STEADY_COUNTS: [usize; 2] = [800, 3200];
 /// The further count of the steady benchmark with `--full`.
 pub const STEADY_COUNT_FULL: usize = 12_800;
@@ -382,42 +383,63 @@ pub fn steady_run(count: usize, section: &super::TraySection) -> super::TrayRun 
         .expect("the paper's particles are valid")
 }
 
-/// Figures of the steady-vibration benchmark at `counts`: CPU µs per particle-step
-/// (process CPU, every thread) and its ratio to the first count's, wall and CPU s per
-/// simulated s, and the bed's observables.
+/// Figures of the steady-vibration benchmark at `counts`, in rapier's f64 build and
+/// in its f32 build (`tray.precision`): CPU µs per particle-step (process CPU, every
+/// thread) and its ratio to the first count's in the same build, wall and CPU s per
+/// simulated s, the bed's observables, and the f32 build's CPU over the f64 build's.
 pub fn steady_figures(counts: &[usize]) -> Vec<Figure> {
-    let section = super::TraySection::default();
+    use super::Precision;
     let mut out = Vec::new();
-    let mut first = None;
+    let mut first = [None, None];
     for &n in counts {
-        let r = steady_run(n, &section);
-        let tag = format!(
-            "dem tray steady (from {} s, {STEADY_PERIODS} periods), {n} particles",
-            section.steady_from_s
-        );
-        let fig = |what: &str, value: f64, unit: &str, target: &str| {
-            Figure::new(format!("{tag}: {what}"), value, unit, target)
-        };
-        let Some(t) = r.timing else { continue };
-        let us = t.cpu_per_particle_step_us;
-        let base = *first.get_or_insert(us);
-        out.push(fig("CPU per particle-step", us, "µs", "flat across counts"));
-        out.push(fig(
-            "CPU per particle-step over the first count's",
-            us / base,
-            "×",
-            "<= 1.3",
-        ));
-        out.push(fig("CPU s per simulated s", t.cpu_per_sim_s, "s/s", ""));
-        out.push(fig("wall s per simulated s", t.wall_per_sim_s, "s/s", ""));
-        if let Some(o) = r.steady {
+        let mut us_of = [f64::NAN; 2];
+        for (k, precision) in [Precision::F64, Precision::F32].into_iter().enumerate() {
+            let section = super::TraySection {
+                precision,
+                ..super::TraySection::default()
+            };
+            let r = steady_run(n, &section);
+            let build = match precision {
+                Precision::F64 => "f64",
+                Precision::F32 => "f32",
+            };
+            let tag = format!(
+                "dem tray steady (from {} s, {STEADY_PERIODS} periods), {n} particles, {build}",
+                section.steady_from_s
+            );
+            let fig = |what: &str, value: f64, unit: &str, target: &str| {
+                Figure::new(format!("{tag}: {what}"), value, unit, target)
+            };
+            let Some(t) = r.timing else { continue };
+            let us = t.cpu_per_particle_step_us;
+            us_of[k] = us;
+            let base = *first[k].get_or_insert(us);
+            out.push(fig("CPU per particle-step", us, "µs", "flat across counts"));
             out.push(fig(
-                "COM height above the deck",
-                o.com_height_above_deck_m * 1e3,
-                "mm",
+                "CPU per particle-step over the first count's",
+                us / base,
+                "×",
+                "<= 1.3",
+            ));
+            out.push(fig("CPU s per simulated s", t.cpu_per_sim_s, "s/s", ""));
+            out.push(fig("wall s per simulated s", t.wall_per_sim_s, "s/s", ""));
+            if let Some(o) = r.steady {
+                out.push(fig(
+                    "COM height above the deck",
+                    o.com_height_above_deck_m * 1e3,
+                    "mm",
+                    "",
+                ));
+                out.push(fig("KE per particle", o.ke_per_particle_j * 1e3, "mJ", ""));
+            }
+        }
+        if us_of.iter().all(|x| x.is_finite()) {
+            out.push(Figure::new(
+                format!("dem tray steady, {n} particles: CPU per particle-step, f32 over f64"),
+                us_of[1] / us_of[0],
+                "×",
                 "",
             ));
-            out.push(fig("KE per particle", o.ke_per_particle_j * 1e3, "mJ", ""));
         }
     }
     out
@@ -442,13 +464,20 @@ mod tests {
         );
         assert!(t.cpu_per_particle_step_us > 0.0);
         let f = steady_figures(&[60, 90]);
-        let ratio: Vec<f64> = f
+        for build in ["f64", "f32"] {
+            let ratio: Vec<f64> = f
+                .iter()
+                .filter(|x| x.name.contains(build) && x.name.ends_with("over the first count's"))
+                .map(|x| x.value)
+                .collect();
+            assert_eq!(ratio.len(), 2, "{build}");
+            assert_eq!(ratio[0], 1.0);
+            assert!(ratio[1] > 0.0);
+        }
+        let f32_over_f64 = f
             .iter()
-            .filter(|x| x.name.ends_with("over the first count's"))
-            .map(|x| x.value)
-            .collect();
-        assert_eq!(ratio.len(), 2);
-        assert_eq!(ratio[0], 1.0);
-        assert!(ratio[1] > 0.0);
+            .filter(|x| x.name.ends_with("f32 over f64"))
+            .count();
+        assert_eq!(f32_over_f64, 2);
     }
 }

@@ -8,7 +8,8 @@
 //! collider and side baffles the panel segments use ([`AperturePlate`],
 //! [`side_baffles`]); the screening counter ([`ScreeningCounter`]); integration
 //! parameters for millimetre spheres ([`particle_integration_parameters`]); and a
-//! vibrated tray for benchmarks and screening rigs ([`Tray`]). It does not own the
+//! vibrated tray for benchmarks and screening rigs ([`Tray`], and [`Tray32`] in
+//! rapier's f32 build). It does not own the
 //! panel chain, the frames or the recorder.
 //!
 //! Particle data (§3.2, Figure 7b): density 2860 kg/m³, radii 4.5, 7.5, 12.5 mm,
@@ -40,6 +41,7 @@ mod screening;
 mod slabs;
 mod spawn;
 mod tray;
+mod tray32;
 mod world;
 
 pub use crate::scenario::{
@@ -68,7 +70,8 @@ pub use screening::{ClassTally, ScreeningCounter, ScreeningSummary};
 pub use slabs::{OwnedState, SlabTray, default_halo_m};
 pub use spawn::{MAX_TRIES, SpawnedParticle, class_counts, spawn_particles, sphere_volume};
 pub use tray::{DEFAULT_AMPLITUDE_M, DEFAULT_DT_S, DEFAULT_OMEGA_RAD_S, Tray, TrayConfig};
+pub use tray32::{Tray32, integration_parameters_f32};
 pub use world::{
-    SteadyTiming, TRAY_CHANNELS, TrayRun, TraySection, VibratedBed, process_cpu_s, run_tray,
-    tray_sample, vibrated_bed,
+    Precision, SteadyTiming, TRAY_CHANNELS, TrayRun, TraySection, VibratedBed, process_cpu_s,
+    run_tray, tray_sample, vibrated_bed,
 };

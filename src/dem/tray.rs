@@ -28,9 +28,9 @@ pub const DEFAULT_OMEGA_RAD_S: f64 = 70.0;
 /// Default time step, s (stable with particles at 2e-4, docs/dem.md).
 pub const DEFAULT_DT_S: f64 = 2e-4;
 /// Height of the baffles and end walls, m.
-const WALL_HEIGHT_M: f64 = 0.25;
+pub(super) const WALL_HEIGHT_M: f64 = 0.25;
 /// Thickness of the baffles and end walls, m.
-const WALL_THICKNESS_M: f64 = 0.01;
+pub(super) const WALL_THICKNESS_M: f64 = 0.01;
 
 /// Geometry and motion of a [`Tray`].
 #[derive(Debug, Clone, PartialEq)]

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use super::observables::{BedObservables, bed_observables};
 use super::{
     DEFAULT_AMPLITUDE_M, DEFAULT_DT_S, DEFAULT_OMEGA_RAD_S, DemError, ParticlesConfig, SlabTray,
-    Tray, TrayConfig,
+    Tray, Tray32, TrayConfig,
 };
 use crate::engine::RunEnd;
 use crate::trace::Trace;
@@ -62,6 +62,19 @@ pub struct TraySection {
     /// Width of the ghost band on each side of a slab, m; `None`: two largest
     /// particle diameters.
     pub halo_m: Option<f64>,
+    /// Floating-point build of rapier the tray's world runs in: `F64` (`rapier3d-f64`,
+    /// the [`Tray`]) or `F32` (`rapier3d`, the [`Tray32`]; one world only).
+    pub precision: Precision,
+}
+
+/// Floating-point build of rapier a tray world runs in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Precision {
+    /// `rapier3d-f64`: the [`Tray`] (and the [`SlabTray`]).
+    #[default]
+    F64,
+    /// `rapier3d` (f32): the [`Tray32`].
+    F32,
 }
 
 impl Default for TraySection {
@@ -78,6 +91,7 @@ impl Default for TraySection {
             steady_from_s: 1.0,
             slabs: 1,
             halo_m: None,
+            precision: Precision::F64,
         }
     }
 }
@@ -120,6 +134,13 @@ impl TraySection {
         }
         if let Some(h) = self.halo_m {
             positive("tray.halo_m", h)?;
+        }
+        if self.precision == Precision::F32 && self.slabs > 1 {
+            return Err(v(
+                "tray.slabs",
+                self.slabs as f64,
+                "slabs run in the f64 build only: use precision: F64 or slabs: 1",
+            ));
         }
         if self.slabs == 0 {
             return Err(v(
@@ -209,6 +230,27 @@ impl VibratedBed for Tray {
     }
 }
 
+impl VibratedBed for Tray32 {
+    fn settle(&mut self, duration_s: f64, dt_s: f64) -> f64 {
+        Tray32::settle(self, duration_s, dt_s)
+    }
+    fn step(&mut self) {
+        Tray32::step(self)
+    }
+    fn time_s(&self) -> f64 {
+        Tray32::time_s(self)
+    }
+    fn sample(&self) -> [f64; 4] {
+        Tray32::sample(self)
+    }
+    fn divergence(&self) -> Option<&crate::watchdog::Divergence> {
+        Tray32::divergence(self)
+    }
+    fn particles(&self) -> usize {
+        self.len()
+    }
+}
+
 impl VibratedBed for SlabTray {
     fn settle(&mut self, duration_s: f64, dt_s: f64) -> f64 {
         SlabTray::settle(self, duration_s, dt_s)
@@ -240,14 +282,23 @@ impl VibratedBed for SlabTray {
 }
 
 /// The bed of `section` under `particles` with `seed`: a [`Tray`] with one slab, a
-/// [`SlabTray`] with more.
+/// [`SlabTray`] with more, a [`Tray32`] in the f32 build.
 pub fn vibrated_bed(
     section: &TraySection,
     particles: &ParticlesConfig,
     seed: u64,
 ) -> Result<Box<dyn VibratedBed>, DemError> {
     let config = section.tray_config(particles);
-    Ok(if section.slabs <= 1 {
+    Ok(if section.precision == Precision::F32 {
+        if section.slabs > 1 {
+            return Err(DemError::invalid(
+                "tray.slabs",
+                section.slabs as f64,
+                "slabs run in the f64 build only: use precision: F64 or slabs: 1",
+            ));
+        }
+        Box::new(Tray32::new(particles, &config, seed)?)
+    } else if section.slabs <= 1 {
         Box::new(Tray::new(particles, &config, seed)?)
     } else {
         let halo = section
