@@ -393,7 +393,11 @@ pub fn steady_figures(counts: &[usize]) -> Vec<Figure> {
     let mut first = [None, None];
     for &n in counts {
         let mut us_of = [f64::NAN; 2];
-        for (k, precision) in [Precision::F64, Precision::F32].into_iter().enumerate() {
+        // The f32 build only in a flipflow built with it (`--features f32-tray`).
+        let builds = [Precision::F64]
+            .into_iter()
+            .chain(cfg!(feature = "f32-tray").then_some(Precision::F32));
+        for (k, precision) in builds.enumerate() {
             let section = super::TraySection {
                 precision,
                 ..super::TraySection::default()

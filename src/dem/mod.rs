@@ -8,7 +8,7 @@
 //! collider and side baffles the panel segments use ([`AperturePlate`],
 //! [`side_baffles`]); the screening counter ([`ScreeningCounter`]); integration
 //! parameters for millimetre spheres ([`particle_integration_parameters`]); and a
-//! vibrated tray for benchmarks and screening rigs ([`Tray`], and [`Tray32`] in
+//! vibrated tray for benchmarks and screening rigs ([`Tray`], and `Tray32` (feature `f32-tray`) in
 //! rapier's f32 build). It does not own the
 //! panel chain, the frames or the recorder.
 //!
@@ -41,6 +41,7 @@ mod screening;
 mod slabs;
 mod spawn;
 mod tray;
+#[cfg(feature = "f32-tray")]
 mod tray32;
 mod world;
 
@@ -70,6 +71,7 @@ pub use screening::{ClassTally, ScreeningCounter, ScreeningSummary};
 pub use slabs::{OwnedState, SlabTray, default_halo_m};
 pub use spawn::{MAX_TRIES, SpawnedParticle, class_counts, spawn_particles, sphere_volume};
 pub use tray::{DEFAULT_AMPLITUDE_M, DEFAULT_DT_S, DEFAULT_OMEGA_RAD_S, Tray, TrayConfig};
+#[cfg(feature = "f32-tray")]
 pub use tray32::{Tray32, integration_parameters_f32};
 pub use world::{
     Precision, SteadyTiming, TRAY_CHANNELS, TrayRun, TraySection, VibratedBed, process_cpu_s,

@@ -14,10 +14,12 @@ use std::time::Instant;
 
 use serde::{Deserialize, Serialize};
 
+#[cfg(feature = "f32-tray")]
+use super::Tray32;
 use super::observables::{BedObservables, bed_observables};
 use super::{
     DEFAULT_AMPLITUDE_M, DEFAULT_DT_S, DEFAULT_OMEGA_RAD_S, DemError, ParticlesConfig, SlabTray,
-    Tray, Tray32, TrayConfig,
+    Tray, TrayConfig,
 };
 use crate::engine::RunEnd;
 use crate::trace::Trace;
@@ -63,7 +65,7 @@ pub struct TraySection {
     /// particle diameters.
     pub halo_m: Option<f64>,
     /// Floating-point build of rapier the tray's world runs in: `F64` (`rapier3d-f64`,
-    /// the [`Tray`]) or `F32` (`rapier3d`, the [`Tray32`]; one world only).
+    /// the [`Tray`]) or `F32` (`rapier3d`, the `Tray32` (feature `f32-tray`); one world only).
     pub precision: Precision,
 }
 
@@ -73,7 +75,7 @@ pub enum Precision {
     /// `rapier3d-f64`: the [`Tray`] (and the [`SlabTray`]).
     #[default]
     F64,
-    /// `rapier3d` (f32): the [`Tray32`].
+    /// `rapier3d` (f32): the `Tray32` (feature `f32-tray`).
     F32,
 }
 
@@ -134,6 +136,14 @@ impl TraySection {
         }
         if let Some(h) = self.halo_m {
             positive("tray.halo_m", h)?;
+        }
+        if self.precision == Precision::F32 && !cfg!(feature = "f32-tray") {
+            return Err(v(
+                "tray.precision",
+                32.0,
+                "this flipflow is built without the f32 tray: build it with \
+                 `cargo build --release --features f32-tray`, or use precision: F64",
+            ));
         }
         if self.precision == Precision::F32 && self.slabs > 1 {
             return Err(v(
@@ -230,6 +240,7 @@ impl VibratedBed for Tray {
     }
 }
 
+#[cfg(feature = "f32-tray")]
 impl VibratedBed for Tray32 {
     fn settle(&mut self, duration_s: f64, dt_s: f64) -> f64 {
         Tray32::settle(self, duration_s, dt_s)
@@ -282,7 +293,7 @@ impl VibratedBed for SlabTray {
 }
 
 /// The bed of `section` under `particles` with `seed`: a [`Tray`] with one slab, a
-/// [`SlabTray`] with more, a [`Tray32`] in the f32 build.
+/// [`SlabTray`] with more, a `Tray32` (feature `f32-tray`) in the f32 build.
 pub fn vibrated_bed(
     section: &TraySection,
     particles: &ParticlesConfig,
@@ -297,7 +308,19 @@ pub fn vibrated_bed(
                 "slabs run in the f64 build only: use precision: F64 or slabs: 1",
             ));
         }
-        Box::new(Tray32::new(particles, &config, seed)?)
+        #[cfg(feature = "f32-tray")]
+        {
+            Box::new(Tray32::new(particles, &config, seed)?)
+        }
+        #[cfg(not(feature = "f32-tray"))]
+        {
+            return Err(DemError::invalid(
+                "tray.precision",
+                32.0,
+                "this flipflow is built without the f32 tray: build it with \
+                 `cargo build --release --features f32-tray`, or use precision: F64",
+            ));
+        }
     } else if section.slabs <= 1 {
         Box::new(Tray::new(particles, &config, seed)?)
     } else {

@@ -21,6 +21,7 @@ mod dem_restitution;
 mod dem_screening;
 mod dem_slabs;
 mod dem_spawn;
+#[cfg(feature = "f32-tray")]
 mod dem_tray32;
 mod dem_tray_world;
 mod fit_cli_args;
