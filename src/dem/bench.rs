@@ -468,7 +468,9 @@ mod tests {
         );
         assert!(t.cpu_per_particle_step_us > 0.0);
         let f = steady_figures(&[60, 90]);
-        for build in ["f64", "f32"] {
+        let f32_built = cfg!(feature = "f32-tray");
+        let builds: &[&str] = if f32_built { &["f64", "f32"] } else { &["f64"] };
+        for build in builds {
             let ratio: Vec<f64> = f
                 .iter()
                 .filter(|x| x.name.contains(build) && x.name.ends_with("over the first count's"))
@@ -482,6 +484,12 @@ mod tests {
             .iter()
             .filter(|x| x.name.ends_with("f32 over f64"))
             .count();
-        assert_eq!(f32_over_f64, 2);
+        assert_eq!(f32_over_f64, if f32_built { 2 } else { 0 });
+        if !f32_built {
+            assert!(
+                !f.iter().any(|x| x.name.contains("f32")),
+                "no f32 rows without it"
+            );
+        }
     }
 }
