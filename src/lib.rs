@@ -29,6 +29,7 @@ pub mod record;
 pub mod reference;
 pub mod scenario;
 pub mod screen;
+pub mod screen_deck;
 pub mod special;
 pub mod spring;
 pub mod testbed;

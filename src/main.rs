@@ -31,6 +31,8 @@ enum Command {
     Fit(flipflow::cli::fit::FitArgs),
     /// Run a testbed world headless and record it to MCAP for Foxglove.
     Run(flipflow::cli::run::RunArgs),
+    /// A deck of flip-flow panels under a continuous feed: throughput, partition curve.
+    Screen(flipflow::cli::screen::ScreenArgs),
     /// Compare the lumped model and the testbed on one scenario.
     Compare(flipflow::cli::compare::CompareArgs),
     /// Natural frequencies and mode shapes of the 3D machine at its static equilibrium.
@@ -59,6 +61,7 @@ fn main() {
         Command::Bench(a) => flipflow::cli::bench::run(a),
         Command::Fit(args) => flipflow::cli::fit::run(args),
         Command::Run(a) => flipflow::cli::run::run(a),
+        Command::Screen(a) => flipflow::cli::screen::run(a),
         Command::Compare(a) => flipflow::cli::compare::run(a),
         Command::Identify(a) => flipflow::cli::identify::run(a),
         Command::Merge(a) => flipflow::cli::merge::run(a),

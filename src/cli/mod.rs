@@ -19,6 +19,7 @@ pub mod optimize;
 pub mod paper;
 pub mod progress;
 pub mod run;
+pub mod screen;
 pub mod shard;
 pub mod show;
 pub mod signals;

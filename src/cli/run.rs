@@ -83,6 +83,13 @@ pub fn run(args: RunArgs) -> anyhow::Result<()> {
     if scenario.tray.is_some() {
         return crate::cli::tray_run::run(&args, scenario);
     }
+    if scenario.screen.is_some() {
+        bail!(
+            "{}: screen: the world is a deck of panels under a feed; run it with `flipflow screen {}`",
+            scenario.origin(),
+            args.scenario.world.display()
+        );
+    }
     let duration = args.duration.unwrap_or(scenario.solver.duration_s);
     if !(duration.is_finite() && duration > 0.0) {
         bail!("--duration {duration}: the simulated duration must be a positive number of seconds");

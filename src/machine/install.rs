@@ -41,6 +41,10 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
     let Some(panel) = &scenario.panel_chain else {
         return Ok(());
     };
+    if scenario.screen.is_some() {
+        // A deck of panels (`crate::screen_deck`) copies the panel; it is not one.
+        return Ok(());
+    }
     let origin = scenario.origin();
     let invalid = |field: &str, value: f64, reason: &str| {
         TestbedError::invalid(&origin, field, value, reason)

@@ -70,4 +70,5 @@ pub use bench::bench_figures;
 pub use install::{MAX_DECK_DT_S, deck_substeps, install};
 pub use recording::DECK_SCENE_TOPIC;
 pub use run::{MachineRun, simulate};
+pub use scene::{TAUT_STRESS_PA, tension_colour};
 pub use state::{DECK_CHANNELS, DeckState};

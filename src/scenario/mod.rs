@@ -16,6 +16,7 @@ mod overrides;
 mod panel;
 mod particles;
 mod ron_text;
+mod screen;
 mod solver;
 mod testbed;
 
@@ -36,6 +37,7 @@ pub use particles::{
     PAPER_PARTICLE_COUNT, PAPER_RADII_M, PairwiseMode, ParticlesConfig, SizeClass, SpawnRegion,
 };
 pub use ron_text::{load_ron, parse_ron, read_ron};
+pub use screen::{ScreenConfig, default_feed};
 pub use solver::{AmplitudeConvention, Analysis, Solver};
 pub use testbed::{DEFAULT_STEPS_PER_PERIOD, MIN_TESTBED_STEPS_PER_PERIOD, TestbedConfig};
 
@@ -78,6 +80,10 @@ pub struct Scenario {
     /// world is one: `flipflow run` runs it instead of the frames.
     #[serde(default)]
     pub tray: Option<crate::dem::TraySection>,
+    /// A deck of panels under a continuous feed (`flipflow screen`), if the world is
+    /// one; its panels are copies of `panel_chain`.
+    #[serde(default)]
+    pub screen: Option<ScreenConfig>,
     /// The file this scenario was read from, for error messages (not serialised).
     #[serde(skip)]
     pub source: Option<PathBuf>,
@@ -100,6 +106,7 @@ impl Default for Scenario {
             panel_chain: None,
             identify: None,
             tray: None,
+            screen: None,
             source: None,
         }
     }
@@ -180,6 +187,17 @@ impl Scenario {
         }
         if let Some(t) = &self.tray {
             t.validate(&v)?;
+        }
+        if let Some(sc) = &self.screen {
+            sc.validate(&v)?;
+            let Some(p) = &self.panel_chain else {
+                return Err(v(
+                    "panel_chain",
+                    0.0,
+                    "a screen section needs a panel_chain section (each panel is a copy of it)",
+                ));
+            };
+            sc.validate_with_panel(p, &v)?;
         }
         Ok(())
     }

@@ -1,0 +1,466 @@
+//! `flipflow screen WORLD [--duration S] [--out DIR] [--set PATH=VALUE] [--json]`: a
+//! deck of flip-flow panels under a continuous feed (`crate::screen_deck`), with its
+//! summary (throughput, recovery, contamination, d50, Ep, hold-up, residence, the
+//! steady window, speed), `screen.json`, `partition.csv`, `passing_along_deck.csv`,
+//! `screen_bins.csv`, four PNGs and the MCAP recording, all under `DIR` (default
+//! `recordings/<name>/`), each written under a temporary name and renamed when
+//! complete.
+//!
+//! Like `flipflow run`: the run's size is estimated first, SIGINT and SIGTERM stop it
+//! between two steps (the outputs are written for the part that ran, marked
+//! incomplete, exit 130 / 143), the watchdog's divergence exits with 3, bad input with
+//! one line naming the file and field (exit 1).
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, bail};
+use clap::Args;
+
+use crate::cli::common::{ScenarioArgs, check_budget, out_dir, print_json};
+use crate::cli::ending;
+use crate::cli::progress::Reporter;
+use crate::cli::signals;
+use crate::engine::{Divergence, RunOptions};
+use crate::plot::{Chart, Series, save_png};
+use crate::record::{Metadata, RUN_END_RECORD_NAME};
+use crate::screen_deck::{ScreenReport, ScreenRun};
+use crate::testbed::{self, Testbed};
+
+/// Arguments of `flipflow screen`.
+#[derive(Debug, Args)]
+pub struct ScreenArgs {
+    /// The scenario (with a `screen` and a `panel_chain` section) and its overrides.
+    #[command(flatten)]
+    pub scenario: ScenarioArgs,
+    /// Simulated duration in s (default: the scenario's solver.duration_s).
+    #[arg(long, value_name = "S")]
+    pub duration: Option<f64>,
+    /// Output folder (default: recordings/<scenario name>/).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Run without writing the MCAP recording (the other outputs are written).
+    #[arg(long)]
+    pub no_record: bool,
+    /// Print the summary as one JSON document on stdout.
+    #[arg(long)]
+    pub json: bool,
+    /// Run even beyond the step and CPU-time limits (not the memory and disk ones).
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// What `screen.json` and `--json` hold.
+#[derive(Debug, serde::Serialize)]
+struct Summary {
+    scenario: String,
+    completed: bool,
+    end: &'static str,
+    reason: Option<String>,
+    divergence: Option<Divergence>,
+    panels: usize,
+    deck_length_m: f64,
+    width_m: f64,
+    inclination_deg: f64,
+    steps: u64,
+    dt_s: f64,
+    simulated_s: f64,
+    wall_s: f64,
+    /// Simulated seconds per wall second.
+    sim_s_per_wall_s: f64,
+    /// Process CPU time per particle-step over the run, µs.
+    cpu_per_particle_step_us: f64,
+    /// Particles in the world per step, on average.
+    mean_particles: f64,
+    fed: usize,
+    on_deck: usize,
+    lost: usize,
+    report: ScreenReport,
+    outputs: Vec<PathBuf>,
+}
+
+/// Particles the deck is expected to hold: the feed's count rate times the time a
+/// particle takes to cross the deck at 0.1 m/s (or the whole run, if shorter).
+fn expected_particles(s: &crate::scenario::Scenario, duration_s: f64) -> u64 {
+    let (Some(screen), Some(panel)) = (&s.screen, &s.panel_chain) else {
+        return 0;
+    };
+    let Ok(classes) = screen.feed.classes() else {
+        return 0;
+    };
+    let rate = screen.feed_rate_kg_s(panel.width_m);
+    let per_kg: f64 = classes
+        .iter()
+        .map(|c| {
+            let m = s.particles.density_kg_m3 * crate::dem::sphere_volume(0.5 * c.diameter_m);
+            c.mass_fraction / m
+        })
+        .sum();
+    let span = panel.length_m * panel.mount_stretch;
+    let length = screen.panels as f64 * (span - screen.overlap_m) + screen.overlap_m;
+    (rate * per_kg * (length / 0.1).min(duration_s)).ceil() as u64
+}
+
+/// Run `flipflow screen`.
+pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
+    let scenario = args.scenario.load()?;
+    let origin = scenario.origin();
+    let Some(screen) = scenario.screen.clone() else {
+        bail!(
+            "{origin}: screen: the world has no screen section (a deck of panels under a feed); \
+             see worlds/screen_deck.ron"
+        );
+    };
+    let duration = args.duration.unwrap_or(scenario.solver.duration_s);
+    if !(duration.is_finite() && duration > 0.0) {
+        bail!("--duration {duration}: the simulated duration must be a positive number of seconds");
+    }
+    let dir = out_dir(&args.out, &scenario);
+    let mut est = crate::budget::testbed_run(&scenario, duration, !args.no_record);
+    let n = expected_particles(&scenario, duration);
+    est.particles = n;
+    est.memory_bytes = est
+        .memory_bytes
+        .saturating_add(n.saturating_mul(crate::budget::PARTICLE_BYTES));
+    est.cpu_s = est.steps_per_run as f64
+        * (screen.panels as f64 * crate::budget::DECK_STEP_S
+            + n as f64 * crate::budget::DECK_PARTICLE_STEP_S);
+    check_budget(&est, args.force, Some(&dir))?;
+    let stop = signals::install()?;
+    let mut tb =
+        Testbed::new(&scenario).with_context(|| format!("building the testbed of {origin}"))?;
+    crate::screen_deck::install(&mut tb, &scenario)
+        .with_context(|| format!("building the screen deck of {origin}"))?;
+    let dt = tb.dt_s();
+    let steps = testbed::steps_for(duration, dt);
+    let what = format!("flipflow screen {origin}");
+    if signals::received().is_some() {
+        return Err(ending::stopped_before_output(&what));
+    }
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let mcap = dir.join(format!("{}.mcap", scenario.name));
+    if !args.no_record {
+        let mut meta = Metadata::new("screen", &scenario.to_ron(), scenario.seed, dt);
+        meta.extra
+            .insert("world".into(), args.scenario.world.display().to_string());
+        meta.extra.insert(
+            "command".into(),
+            std::env::args().collect::<Vec<_>>().join(" "),
+        );
+        tb.start_recording(&mcap, &meta)
+            .with_context(|| format!("opening the recording {}", mcap.display()))?;
+    }
+    let progress = Reporter::steps("screen", steps, dt);
+    progress.announce(&est);
+    let started = Instant::now();
+    let cpu0 = crate::dem::process_cpu_s();
+    let mut observe = |p: &crate::engine::Progress| progress.set(p.step);
+    let mut options = RunOptions::for_duration(duration)
+        .with_stop(stop)
+        .with_observer(&mut observe);
+    let end = tb.run(&mut options);
+    progress.finish();
+    let end = end.context("running the screen deck")?;
+    let wall = started.elapsed().as_secs_f64();
+    let cpu = crate::dem::process_cpu_s() - cpu0;
+    let done = tb.step_count();
+    let recorded = tb
+        .finish_recording_with(Some((
+            RUN_END_RECORD_NAME,
+            ending::run_end_metadata(&end, done, done as f64 * dt),
+        )))
+        .context("finishing the recording")?;
+    let run = ScreenRun::take(&mut tb, &scenario, end.clone());
+    let simulated_s = done as f64 * dt;
+    let mut outputs =
+        write_outputs(&dir, &run).with_context(|| format!("writing to {}", dir.display()))?;
+    if let Some(r) = &recorded {
+        outputs.push(r.path.clone());
+    }
+    let json_path = dir.join("screen.json");
+    outputs.push(json_path.clone());
+    let summary = Summary {
+        scenario: scenario.name.clone(),
+        completed: end.is_complete(),
+        end: end.label(),
+        reason: ending::reason(&end),
+        divergence: end.divergence().cloned(),
+        panels: run.geometry.origins_m.len(),
+        deck_length_m: run.geometry.length_m,
+        width_m: run.geometry.width_m,
+        inclination_deg: screen.inclination_deg,
+        steps: done,
+        dt_s: dt,
+        simulated_s,
+        wall_s: wall,
+        sim_s_per_wall_s: simulated_s / wall.max(1e-9),
+        cpu_per_particle_step_us: 1e6 * cpu / (run.particle_steps.max(1) as f64),
+        mean_particles: run.particle_steps as f64 / done.max(1) as f64,
+        fed: run.ledger.len(),
+        on_deck: run.on_deck,
+        lost: run.lost,
+        report: run.report.clone(),
+        outputs,
+    };
+    let json = serde_json::to_string_pretty(&summary).context("serialising screen.json")?;
+    crate::output::write_atomic(&json_path, json.as_bytes())
+        .with_context(|| format!("writing {}", json_path.display()))?;
+    if args.json {
+        print_json(&summary)?;
+    } else {
+        print_summary(&summary);
+    }
+    ending::conclude(&end, &what, simulated_s)
+}
+
+fn opt_mm(x: Option<f64>) -> String {
+    x.map_or("—".into(), |v| format!("{:.2} mm", v * 1e3))
+}
+
+fn opt_pct(x: Option<f64>) -> String {
+    x.map_or("undefined".into(), |v| format!("{:.1} %", 100.0 * v))
+}
+
+fn print_summary(s: &Summary) {
+    let r = &s.report;
+    println!(
+        "{}: {}, {} panels ({:.3} m deck, {:.0} mm wide, inclined {:.1}°), {} steps of {:.1e} s = {:.2} s simulated in {:.1} s wall",
+        s.scenario,
+        s.end,
+        s.panels,
+        s.deck_length_m,
+        s.width_m * 1e3,
+        s.inclination_deg,
+        s.steps,
+        s.dt_s,
+        s.simulated_s,
+        s.wall_s
+    );
+    println!(
+        "speed: {:.4} simulated s per wall s, {:.2} µs CPU per particle-step, {:.0} particles in the world on average",
+        s.sim_s_per_wall_s, s.cpu_per_particle_step_us, s.mean_particles
+    );
+    let w = &r.window;
+    if w.settled {
+        println!(
+            "steady state from {:.2} s to {:.2} s ({} bins within {:.0} % of their means)",
+            w.from_s,
+            w.to_s,
+            w.bins,
+            100.0 * w.tolerance
+        );
+    } else if w.long_enough {
+        println!(
+            "steady state: NOT reached (hold-up or product rates vary by more than {:.0} % over the last {} bins); figures over {:.2}–{:.2} s",
+            100.0 * w.tolerance,
+            w.bins,
+            w.from_s,
+            w.to_s
+        );
+    } else {
+        println!(
+            "steady state: NOT reached (the run is shorter than one window); figures over {:.2}–{:.2} s",
+            w.from_s, w.to_s
+        );
+    }
+    println!(
+        "fed {} particles: {} on the deck, {} lost; feed {:.3} t/h, throughput {:.3} t/h ({:.2} t/h per m), oversize {:.3} t/h, undersize {:.3} t/h",
+        s.fed,
+        s.on_deck,
+        s.lost,
+        r.feed_rate_t_h,
+        r.throughput_t_h,
+        r.throughput_t_h_per_m,
+        r.oversize_t_h,
+        r.undersize_t_h
+    );
+    let sep = &r.separation;
+    println!(
+        "cut size {:.1} mm: undersize recovery {}, oversize contamination {}; d50 {}, Ep {} (d25 {}, d75 {})",
+        sep.cut_m * 1e3,
+        opt_pct(sep.undersize_recovery),
+        opt_pct(sep.oversize_contamination),
+        opt_mm(sep.d50_m),
+        opt_mm(sep.ep_m),
+        opt_mm(sep.d25_m),
+        opt_mm(sep.d75_m)
+    );
+    println!(
+        "hold-up {:.3} kg ({:.0} particles), mean residence {}",
+        r.holdup_kg,
+        r.holdup_count,
+        r.mean_residence_s
+            .map_or("—".into(), |t| format!("{t:.2} s"))
+    );
+    println!("  d mm   oversize kg  undersize kg  partition");
+    for c in &r.products {
+        println!(
+            "  {:>5.1}  {:>11.4}  {:>12.4}  {}",
+            c.diameter_m * 1e3,
+            c.oversize_kg,
+            c.undersize_kg,
+            c.partition().map_or("—".into(), |t| format!("{t:.3}"))
+        );
+    }
+    println!("  panel  undersize kg/s  share   particles  bed depth mm");
+    for p in &r.panels {
+        println!(
+            "  {:>5}  {:>14.4}  {:>5.1} %  {:>9.0}  {:>12.2}",
+            p.panel,
+            p.undersize_kg_s,
+            100.0 * p.undersize_share,
+            p.mean_count,
+            p.mean_depth_m * 1e3
+        );
+    }
+    for o in &s.outputs {
+        println!("wrote {}", o.display());
+    }
+}
+
+/// Write the CSVs and PNGs of `run` under `dir`; the paths written.
+fn write_outputs(dir: &Path, run: &ScreenRun) -> anyhow::Result<Vec<PathBuf>> {
+    use crate::output::{commit_csv, csv_writer};
+    let r = &run.report;
+    let mut out = Vec::new();
+    let p = dir.join("partition.csv");
+    let mut w = csv_writer(&p)?;
+    w.write_record([
+        "diameter_m",
+        "feed_mass_fraction",
+        "oversize_kg",
+        "undersize_kg",
+        "partition",
+    ])?;
+    for (c, k) in r.products.iter().zip(&r.classes) {
+        w.write_record([
+            format!("{}", c.diameter_m),
+            format!("{}", k.mass_fraction),
+            format!("{}", c.oversize_kg),
+            format!("{}", c.undersize_kg),
+            c.partition().map_or(String::new(), |t| format!("{t}")),
+        ])?;
+    }
+    commit_csv(w)?;
+    out.push(p);
+    let p = dir.join("passing_along_deck.csv");
+    let mut w = csv_writer(&p)?;
+    let mut head = vec![
+        "panel".to_string(),
+        "x_from_m".into(),
+        "x_to_m".into(),
+        "undersize_kg_s".into(),
+        "undersize_share".into(),
+        "mean_count".into(),
+        "mean_depth_m".into(),
+    ];
+    head.extend(
+        r.classes
+            .iter()
+            .map(|c| format!("undersize_kg_d{:.1}mm", c.diameter_m * 1e3)),
+    );
+    w.write_record(&head)?;
+    for f in &r.panels {
+        let mut row = vec![
+            f.panel.to_string(),
+            format!("{}", f.x_from_m),
+            format!("{}", f.x_to_m),
+            format!("{}", f.undersize_kg_s),
+            format!("{}", f.undersize_share),
+            format!("{}", f.mean_count),
+            format!("{}", f.mean_depth_m),
+        ];
+        row.extend(f.undersize_kg.iter().map(|x| format!("{x}")));
+        w.write_record(&row)?;
+    }
+    commit_csv(w)?;
+    out.push(p);
+    let p = dir.join("screen_bins.csv");
+    let mut w = csv_writer(&p)?;
+    w.write_record(["t_from_s", "holdup_kg", "oversize_kg_s", "undersize_kg_s"])?;
+    for i in 0..r.bin_start_s.len() {
+        w.write_record([
+            format!("{}", r.bin_start_s[i]),
+            format!("{}", r.bin_holdup_kg[i]),
+            format!("{}", r.bin_oversize_kg_s[i]),
+            format!("{}", r.bin_undersize_kg_s[i]),
+        ])?;
+    }
+    commit_csv(w)?;
+    out.push(p);
+    let size = (900, 560);
+    let curve: Vec<(f64, f64)> = r
+        .separation
+        .curve
+        .iter()
+        .map(|(d, t)| (d * 1e3, *t))
+        .collect();
+    let mut chart = Chart::new(
+        "Partition curve (fraction of each class to the oversize)",
+        "particle diameter (mm)",
+        "partition number T",
+    )
+    .with_padded_x()
+    .with(Series::line("DEM deck", curve.clone()))
+    .with(Series::points("", curve));
+    if let Some(d50) = r.separation.d50_m {
+        chart = chart.with(Series::line(
+            format!("d50 = {:.2} mm", d50 * 1e3),
+            vec![(d50 * 1e3, 0.0), (d50 * 1e3, 1.0)],
+        ));
+    }
+    let p = dir.join("partition.png");
+    save_png(&chart, &p, size)?;
+    out.push(p);
+    let bars = |f: &dyn Fn(&crate::screen_deck::PanelFigures) -> f64| -> Vec<(f64, f64)> {
+        r.panels
+            .iter()
+            .map(|p| (p.panel as f64 + 1.0, f(p)))
+            .collect()
+    };
+    let mut chart = Chart::new(
+        "Undersize passing along the deck",
+        "panel from the feed end",
+        "undersize passed (kg/s)",
+    )
+    .with_padded_x()
+    .with(Series::line("all classes", bars(&|p| p.undersize_kg_s)));
+    let window = (r.window.to_s - r.window.from_s).max(f64::MIN_POSITIVE);
+    for (k, c) in r.classes.iter().enumerate() {
+        let pts = bars(&|p| p.undersize_kg[k] / window);
+        if pts.iter().any(|(_, y)| *y > 0.0) {
+            chart = chart.with(Series::line(format!("{:.1} mm", c.diameter_m * 1e3), pts));
+        }
+    }
+    let p = dir.join("passing_along_deck.png");
+    save_png(&chart, &p, size)?;
+    out.push(p);
+    let mid = |i: usize| r.bin_start_s[i] + 0.5 * (r.bin_start_s.get(1).copied().unwrap_or(0.0));
+    let series = |v: &[f64]| (0..v.len()).map(|i| (mid(i), v[i])).collect::<Vec<_>>();
+    let chart = Chart::new(
+        "Hold-up and product rates",
+        "time (s)",
+        "hold-up (kg), rates (kg/s)",
+    )
+    .with(Series::line("hold-up kg", series(&r.bin_holdup_kg)))
+    .with(Series::line("oversize kg/s", series(&r.bin_oversize_kg_s)))
+    .with(Series::line(
+        "undersize kg/s",
+        series(&r.bin_undersize_kg_s),
+    ));
+    let p = dir.join("holdup_rates.png");
+    save_png(&chart, &p, size)?;
+    out.push(p);
+    let chart = Chart::new(
+        "Bed depth per panel over the window",
+        "panel from the feed end",
+        "bed depth (mm)",
+    )
+    .with_padded_x()
+    .with(Series::line("bed depth", bars(&|p| p.mean_depth_m * 1e3)))
+    .with(Series::points("", bars(&|p| p.mean_depth_m * 1e3)));
+    let p = dir.join("bed_depth.png");
+    save_png(&chart, &p, size)?;
+    out.push(p);
+    Ok(out)
+}
