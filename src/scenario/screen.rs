@@ -80,11 +80,11 @@ impl Default for ScreenConfig {
     fn default() -> Self {
         Self {
             panels: 6,
-            inclination_deg: 15.0,
+            inclination_deg: 8.0,
             overlap_m: 0.02,
             step_m: 0.02,
             feed: default_feed(),
-            feed_rate_t_h_per_m: 10.0,
+            feed_rate_t_h_per_m: 20.0,
             feed_rate_t_h: None,
             feed_box_length_m: 0.08,
             feed_box_drop_m: 0.01,
@@ -261,7 +261,7 @@ mod tests {
     #[test]
     fn feed_rate_per_metre_or_whole() {
         let mut c = ScreenConfig::default();
-        assert!((c.feed_rate_kg_s(0.15) - 10.0 * 0.15 / 3.6).abs() < 1e-12);
+        assert!((c.feed_rate_kg_s(0.15) - 20.0 * 0.15 / 3.6).abs() < 1e-12);
         c.feed_rate_t_h = Some(3.6);
         assert!((c.feed_rate_kg_s(0.15) - 1.0).abs() < 1e-12);
         assert_eq!(c.window_bins(), 4);

@@ -23,6 +23,15 @@ const DECK_CLEARANCE_M: f64 = 0.05;
 pub const SAMPLE_RATE_HZ: f64 = 50.0;
 /// Room left between the back wall and the feed box for the main frame's stroke, m.
 const FEED_BOX_CLEARANCE_M: f64 = 0.005;
+/// Length along the deck of the crossbeam under each junction, m.
+pub const CROSSBEAM_LENGTH_M: f64 = 0.01;
+/// Gap between a crossbeam's downstream face and the clamp A behind it, m.
+pub const CROSSBEAM_CLEARANCE_M: f64 = 0.002;
+/// Gap between a crossbeam's top and the lower face of the panel above it, m (below
+/// the smallest particle diameter).
+pub const CROSSBEAM_GAP_M: f64 = 0.002;
+/// How far a crossbeam reaches below the clamp line of the panel behind it, m.
+pub const CROSSBEAM_DEPTH_M: f64 = 0.03;
 /// Random packing fraction of a bed, for the bed depth from the solid volume.
 pub const BED_PACKING_FRACTION: f64 = 0.6;
 
@@ -313,10 +322,11 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
 }
 
 /// The walls' kinematic body at `origin`: two baffles along the whole deck (from
-/// [`BAFFLE_DEPTH_M`] below the lowest panel to `baffle_height_m` above the first) and
-/// a back wall across the width at the feed end, its lower edge [`END_WALL_GAP_M`]
-/// above the first panel (whose clamp A is on the same frame, so it needs no room for
-/// a stroke). The discharge end is open.
+/// [`BAFFLE_DEPTH_M`] below the lowest panel to `baffle_height_m` above the first), a
+/// lid on them, a back wall across the width at the feed end, its lower edge
+/// [`END_WALL_GAP_M`] above the first panel (whose clamp A is on the same frame, so it
+/// needs no room for a stroke), and a crossbeam under each junction. The discharge
+/// end is open.
 fn build_walls(
     world: &mut PhysicsWorld,
     g: &DeckGeometry,
@@ -367,6 +377,40 @@ fn build_walls(
         ColliderBuilder::cuboid(back.x, back.y, back.z).translation(at),
         2,
     );
+    // The lid: a flipping panel throws fines higher than the baffles.
+    let lid = Vector::new(
+        half.x,
+        0.5 * WALL_THICKNESS_M,
+        half_w + BAFFLE_GAP_M + 2.0 * half.z,
+    );
+    let at = Vector::new(0.5 * (x0 + x1), top + lid.y, 0.0);
+    add(
+        world,
+        ColliderBuilder::cuboid(lid.x, lid.y, lid.z).translation(at),
+        3,
+    );
+    // The crossbeam under panel i's end, just upstream of panel i + 1's clamp A (on the
+    // main frame, like that clamp): it closes the pocket between the two panels, so
+    // nothing on panel i + 1 can travel upstream under panel i and fall off the deck.
+    for (i, o) in g.origins_m.iter().enumerate().skip(1) {
+        let upper = g.origins_m[i - 1][1] - 0.5 * g.thickness_m - CROSSBEAM_GAP_M;
+        let lower = o[1] - CROSSBEAM_DEPTH_M;
+        let beam = Vector::new(
+            0.5 * CROSSBEAM_LENGTH_M,
+            0.5 * (upper - lower),
+            half_w + BAFFLE_GAP_M,
+        );
+        let at = Vector::new(
+            o[0] - origin.x - CROSSBEAM_CLEARANCE_M - beam.x,
+            0.5 * (upper + lower) - origin.y,
+            0.0,
+        );
+        add(
+            world,
+            ColliderBuilder::cuboid(beam.x, beam.y, beam.z).translation(at),
+            3 + i as u64,
+        );
+    }
     walls
 }
 

@@ -1,0 +1,217 @@
+//! Contracts of the deck of panels under a feed (`flipflow::screen_deck`):
+//! - mass balance: at every sample of the deck's trace, every particle fed is in
+//!   exactly one of deck, oversize, undersize, per class, by count and by mass, and the
+//!   ledger's deck is the world's live particles;
+//! - the staggered coupling with gravity along the inclined deck: frames and deck
+//!   contents change x momentum by the exciter's and supports' impulses plus gravity's
+//!   along-deck impulse on the contents, nothing else (gravity is no frame force);
+//! - determinism: the same scenario and seed give the same products, another seed
+//!   other ones;
+//! - sense: a larger aperture passes coarser particles (a larger cut size).
+
+use flipflow::engine::RunOptions;
+use flipflow::scenario::{PanelChainConfig, Scenario, ScreenConfig};
+use flipflow::screen::Fate;
+use flipflow::screen_deck::{self, ScreenDeckState};
+use flipflow::testbed::Testbed;
+
+/// Two slack panels inclined 15°, fed 20 t/(h·m): both products within a second.
+fn small(seed: u64) -> Scenario {
+    let mut s = Scenario {
+        name: "screen_test".into(),
+        seed,
+        ..Default::default()
+    };
+    s.machine.exciter.omega_rad_s = 70.0;
+    s.testbed.dt_s = Some(4e-4);
+    s.panel_chain = Some(PanelChainConfig {
+        mount_stretch: 0.98,
+        ..Default::default()
+    });
+    s.screen = Some(ScreenConfig {
+        panels: 2,
+        inclination_deg: 15.0,
+        feed_rate_t_h_per_m: 20.0,
+        ..Default::default()
+    });
+    s.validate().unwrap();
+    s
+}
+
+#[test]
+fn every_fed_particle_is_in_exactly_one_place_at_every_sample() {
+    let s = small(1);
+    let mut tb = Testbed::new(&s).unwrap();
+    screen_deck::install(&mut tb, &s).unwrap();
+    let steps = (1.4 / 4e-4) as usize;
+    let mut checked = 0;
+    let mut seen = 0;
+    for _ in 0..steps {
+        tb.step().unwrap();
+        let d = tb.world().resource::<ScreenDeckState>();
+        if d.trace.len() == seen {
+            continue;
+        }
+        seen = d.trace.len();
+        let t = *d.trace.time_s.last().unwrap();
+        let bal = d.ledger.balance(t);
+        let mut live = vec![(0usize, 0.0f64); d.classes.len()];
+        for &i in &d.live {
+            live[d.class_of[i]].0 += 1;
+            live[d.class_of[i]].1 += d.mass_of[i];
+        }
+        let fed_kg = d.feeder.fed_kg();
+        for (k, b) in bal.iter().enumerate() {
+            assert_eq!(b.fed, b.deck + b.oversize + b.undersize, "t {t}, class {k}");
+            let sum = b.deck_kg + b.oversize_kg + b.undersize_kg;
+            assert!(
+                (b.fed_kg - sum).abs() <= 1e-12 * b.fed_kg.max(1e-9),
+                "t {t}, class {k}"
+            );
+            assert_eq!(
+                b.deck, live[k].0,
+                "t {t}, class {k}: the ledger's deck is the world's"
+            );
+            assert!((b.deck_kg - live[k].1).abs() <= 1e-12 * b.fed_kg.max(1e-9));
+            assert!((b.fed_kg - fed_kg[k]).abs() <= 1e-12 * b.fed_kg.max(1e-9));
+        }
+        checked += 1;
+    }
+    let d = tb.world().resource::<ScreenDeckState>();
+    assert!(checked > 50, "{checked} samples checked");
+    assert_eq!(d.lost, 0, "nothing left the deck other than as a product");
+    let end = d.ledger.balance(1.4);
+    let over: usize = end.iter().map(|b| b.oversize).sum();
+    let under: usize = end.iter().map(|b| b.undersize).sum();
+    assert!(
+        over > 0 && under > 0,
+        "both products: {over} oversize, {under} undersize"
+    );
+    // Nothing coarser than the apertures' short side (8 mm) passes.
+    for (k, c) in d.classes.iter().enumerate() {
+        if c.diameter_m > 0.008 {
+            assert_eq!(end[k].undersize, 0, "{} mm passed", c.diameter_m * 1e3);
+        }
+    }
+    // Every undersize particle names one of the two panels.
+    for i in 0..d.ledger.len() {
+        if let Some(Fate::Undersize { panel, .. }) = d.ledger.fate(i) {
+            assert!(panel < 2);
+        }
+    }
+}
+
+#[test]
+fn frames_and_contents_change_momentum_by_the_external_impulses_and_gravity_only() {
+    let mut s = small(2);
+    s.testbed.trace_samples_per_period = 1_000_000; // every step
+    s.screen.as_mut().unwrap().inclination_deg = 20.0;
+    let mut tb = Testbed::new(&s).unwrap();
+    screen_deck::install(&mut tb, &s).unwrap();
+    let dt = 4e-4;
+    let steps = 750; // 0.3 s: particles fed, landing and conveyed
+    let mut contents = 0.0; // Σ of the contents' momentum change over each step
+    let mut gravity = 0.0; // Σ M g_x dt
+    let mut last_deck_force = 0.0;
+    let gx = flipflow::constants::GRAVITY_M_S2 * 20f64.to_radians().sin();
+    // One step more than analysed: the trace holds the state at the start of each step.
+    for n in 0..=steps {
+        tb.step().unwrap();
+        let d = tb.world().resource::<ScreenDeckState>();
+        assert!((d.gravity_x_m_s2 - gx).abs() < 1e-12);
+        if n < steps {
+            contents += d.last_step.after - d.last_step.before;
+            gravity += d.last_step.mass_kg * gx * dt;
+            last_deck_force = d.force_main_n + d.force_floating_n;
+        }
+    }
+    let d = tb.world().resource::<ScreenDeckState>();
+    assert!(d.on_deck() > 100, "{} particles on the deck", d.on_deck());
+    let tr = tb.take_trace();
+    assert_eq!(tr.len(), steps + 1);
+    let (m1, m2) = (
+        s.machine.main_frame.mass_kg,
+        s.machine.floating_frame.mass_kg,
+    );
+    let ch = |n| tr.channel(n).unwrap();
+    let (v1, v2, fex, fsup) = (
+        ch("v1_m_s"),
+        ch("v2_m_s"),
+        ch("exciter_force_n"),
+        ch("support_force_n"),
+    );
+    let (v1e, v2e) = (v1[steps], v2[steps]);
+    let frames0 = m1 * v1[0] + m2 * (v1[0] + v2[0]);
+    let frames1 = m1 * v1e + m2 * (v1e + v2e);
+    let impulse: f64 = (0..steps).map(|n| dt * (fex[n] - fsup[n])).sum();
+    let scale: f64 = (0..steps)
+        .map(|n| dt * (fex[n].abs() + fsup[n].abs()))
+        .sum();
+    // The deck's force measured in the last step is not yet applied to the frames.
+    let residual = frames1 - frames0 + contents - impulse - gravity + dt * last_deck_force;
+    assert!(
+        gravity > 1e-2,
+        "gravity's impulse along the deck {gravity:e} is seen"
+    );
+    assert!(
+        residual.abs() < 1e-9 * scale,
+        "momentum residual {residual:e} kg·m/s against impulses of {scale:e} (gravity {gravity:e})"
+    );
+}
+
+#[test]
+fn the_same_seed_gives_the_same_products() {
+    let run = |seed| {
+        screen_deck::simulate(&small(seed), RunOptions::for_duration(0.8))
+            .unwrap()
+            .completed()
+            .unwrap()
+    };
+    let (a, b, c) = (run(5), run(5), run(6));
+    assert!(a.ledger.len() > 200);
+    assert_eq!(a.ledger, b.ledger, "same seed, same ledger");
+    crate::common::assert_bit_equal(&a.deck_trace, &b.deck_trace, "deck trace");
+    assert_eq!(a.report, b.report);
+    assert_ne!(a.ledger, c.ledger, "another seed, another feed");
+}
+
+#[test]
+fn a_larger_aperture_gives_a_larger_cut_size() {
+    let run = |aperture_m: f64| {
+        let mut s = small(3);
+        s.panel_chain.as_mut().unwrap().aperture_length_m = aperture_m;
+        let r = screen_deck::simulate(&s, RunOptions::for_duration(1.5))
+            .unwrap()
+            .completed()
+            .unwrap();
+        let sep = r.report.separation;
+        eprintln!(
+            "aperture {:.1} mm: d50 {:?}, recovery {:?}",
+            aperture_m * 1e3,
+            sep.d50_m,
+            sep.undersize_recovery
+        );
+        sep
+    };
+    let (narrow, wide) = (run(0.007), run(0.0095));
+    let t_at = |s: &flipflow::screen::Separation, d_mm: f64| {
+        s.curve
+            .iter()
+            .find(|(d, _)| (d * 1e3 - d_mm).abs() < 1e-9)
+            .map(|(_, t)| *t)
+            .unwrap()
+    };
+    // 9 mm spheres cannot pass a 7 mm slot but do pass a 9.5 mm one; the near-size
+    // 7 mm class passes the wide slot far more easily.
+    assert_eq!(t_at(&narrow, 9.0), 1.0);
+    assert!(t_at(&wide, 9.0) < 1.0);
+    assert!(t_at(&wide, 7.0) < t_at(&narrow, 7.0));
+    if let (Some(dn), Some(dw)) = (narrow.d50_m, wide.d50_m) {
+        assert!(
+            dw > dn,
+            "d50 {dw} with 9.5 mm apertures against {dn} with 7 mm"
+        );
+    } else {
+        assert!(wide.d50_m.is_some(), "the wide slot's curve crosses 0.5");
+    }
+}
