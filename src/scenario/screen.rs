@@ -91,8 +91,8 @@ impl Default for ScreenConfig {
             feed_box_height_m: 0.04,
             feed_speed_m_s: 0.2,
             feed_attempts: 20,
-            bin_s: 0.25,
-            steady_window_s: 1.0,
+            bin_s: 1.0,
+            steady_window_s: 3.0,
             steady_tolerance: 0.25,
         }
     }
@@ -264,6 +264,6 @@ mod tests {
         assert!((c.feed_rate_kg_s(0.15) - 20.0 * 0.15 / 3.6).abs() < 1e-12);
         c.feed_rate_t_h = Some(3.6);
         assert!((c.feed_rate_kg_s(0.15) - 1.0).abs() < 1e-12);
-        assert_eq!(c.window_bins(), 4);
+        assert_eq!(c.window_bins(), 3);
     }
 }

@@ -164,7 +164,13 @@ impl ScreenReport {
             Some(None) => (false, true, bins - s.window_bins),
             None => (false, false, 0),
         };
-        let (from_s, to_s) = (first as f64 * s.bin_s, (bins as f64 * s.bin_s).max(0.0));
+        // A run shorter than one window: the figures are over the whole run.
+        let to_s = if long_enough {
+            bins as f64 * s.bin_s
+        } else {
+            s.end_s
+        };
+        let from_s = first as f64 * s.bin_s;
         let window_s = (to_s - from_s).max(f64::MIN_POSITIVE);
         let products = ledger.products(&diam, from_s, to_s);
         let over: f64 = products.iter().map(|c| c.oversize_kg).sum();

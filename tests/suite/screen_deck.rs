@@ -7,7 +7,9 @@
 //!   along-deck impulse on the contents, nothing else (gravity is no frame force);
 //! - determinism: the same scenario and seed give the same products, another seed
 //!   other ones;
-//! - sense: a larger aperture passes coarser particles (a larger cut size).
+//! - sense, on short runs: a larger aperture passes coarser particles (a larger cut
+//!   size); a finer feed gives a higher recovery; a higher feed rate a deeper bed and a
+//!   lower recovery.
 
 use flipflow::engine::RunOptions;
 use flipflow::scenario::{PanelChainConfig, Scenario, ScreenConfig};
@@ -214,4 +216,68 @@ fn a_larger_aperture_gives_a_larger_cut_size() {
     } else {
         assert!(wide.d50_m.is_some(), "the wide slot's curve crosses 0.5");
     }
+}
+
+fn short_run(s: &Scenario) -> flipflow::screen_deck::ScreenReport {
+    screen_deck::simulate(s, RunOptions::for_duration(1.5))
+        .unwrap()
+        .completed()
+        .unwrap()
+        .report
+}
+
+#[test]
+fn a_finer_feed_gives_a_higher_recovery() {
+    use flipflow::screen::{FeedDistribution, SizeClass};
+    let feed = |f5: f64, f7: f64| {
+        let c = |d_mm: f64, f: f64| SizeClass {
+            diameter_m: d_mm * 1e-3,
+            mass_fraction: f,
+        };
+        FeedDistribution::Classes(vec![c(5.0, f5), c(7.0, f7), c(10.0, 0.5)])
+    };
+    let recovery = |f5, f7| {
+        let mut s = small(4);
+        s.screen.as_mut().unwrap().feed = feed(f5, f7);
+        let r = short_run(&s);
+        eprintln!(
+            "feed 5 mm {f5}, 7 mm {f7}: recovery {:?}",
+            r.separation.undersize_recovery
+        );
+        r.separation.undersize_recovery.unwrap()
+    };
+    let (fine, coarse) = (recovery(0.4, 0.1), recovery(0.1, 0.4));
+    assert!(
+        fine > coarse,
+        "recovery {fine} of the finer feed against {coarse}"
+    );
+}
+
+#[test]
+fn a_higher_feed_rate_gives_a_deeper_bed_and_a_lower_recovery() {
+    let run = |rate: f64| {
+        let mut s = small(4);
+        s.screen.as_mut().unwrap().feed_rate_t_h_per_m = rate;
+        let r = short_run(&s);
+        let depth = r.panels[0].mean_depth_m;
+        let rec = r.separation.undersize_recovery.unwrap();
+        eprintln!(
+            "{rate} t/(h·m): bed {:.2} mm on panel 0, recovery {rec:.3}",
+            depth * 1e3
+        );
+        (depth, rec)
+    };
+    let (low, high) = (run(10.0), run(40.0));
+    assert!(
+        high.0 > low.0,
+        "bed depth {} at 40 t/(h·m) against {}",
+        high.0,
+        low.0
+    );
+    assert!(
+        high.1 < low.1,
+        "recovery {} at 40 t/(h·m) against {}",
+        high.1,
+        low.1
+    );
 }
