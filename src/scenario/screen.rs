@@ -10,6 +10,9 @@ use serde::{Deserialize, Serialize};
 
 use crate::screen::feed::{FeedDistribution, SizeClass};
 
+/// Most size classes a feed may have.
+pub const MAX_FEED_CLASSES: usize = 64;
+
 /// The default feed: six classes from 5 to 12 mm (mass fractions), half of the mass
 /// finer than the paper's 8 mm aperture short side.
 pub fn default_feed() -> FeedDistribution {
@@ -160,6 +163,18 @@ impl ScreenConfig {
         }
         if self.feed_attempts == 0 {
             return Err(v("screen.feed_attempts", 0.0, "must be at least 1"));
+        }
+        let classes = match &self.feed {
+            FeedDistribution::Classes(c) => c.len(),
+            FeedDistribution::GatesGaudinSchuhmann { classes, .. }
+            | FeedDistribution::RosinRammler { classes, .. } => *classes,
+        };
+        if classes > MAX_FEED_CLASSES {
+            return Err(v(
+                "screen.feed.classes",
+                classes as f64,
+                "at most 64 size classes",
+            ));
         }
         if let Err(e) = self.feed.classes() {
             let crate::screen::FeedError::Invalid {
