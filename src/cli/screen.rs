@@ -10,6 +10,9 @@
 //! between two steps (the outputs are written for the part that ran, marked
 //! incomplete, exit 130 / 143), the watchdog's divergence exits with 3, bad input with
 //! one line naming the file and field (exit 1).
+//!
+//! `--vary PATH=V1,V2,…`: one run per value (all validated first), each into
+//! `DIR/PATH=V/`, and `study.csv` and `study.png` in `DIR`.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -45,6 +48,11 @@ pub struct ScreenArgs {
     /// Print the summary as one JSON document on stdout.
     #[arg(long)]
     pub json: bool,
+    /// A study: one run per value of a scenario field, PATH=V1,V2,… (e.g.
+    /// screen.feed_rate_t_h_per_m=10,20,40), each into DIR/PATH=V/, with study.csv and
+    /// study.png (recovery, d50, throughput against the value) in DIR.
+    #[arg(long, value_name = "PATH=V1,V2,…")]
+    pub vary: Option<String>,
     /// Run even beyond the step and CPU-time limits (not the memory and disk ones).
     #[arg(long)]
     pub force: bool,
@@ -77,6 +85,8 @@ struct Summary {
     lost: usize,
     report: ScreenReport,
     outputs: Vec<PathBuf>,
+    #[serde(skip)]
+    end_state: crate::engine::RunEnd,
 }
 
 /// Particles the deck is expected to hold: the feed's count rate times the time a
@@ -101,43 +111,251 @@ fn expected_particles(s: &crate::scenario::Scenario, duration_s: f64) -> u64 {
     (rate * per_kg * (length / 0.1).min(duration_s)).ceil() as u64
 }
 
+/// One value of a `--vary` study: the path, the value and its scenario.
+struct Variant {
+    vary: Option<(String, String)>,
+    scenario: crate::scenario::Scenario,
+}
+
+/// One row of `study.csv`.
+#[derive(Debug, serde::Serialize)]
+struct StudyRow {
+    path: String,
+    value: String,
+    completed: bool,
+    settled: bool,
+    throughput_t_h: f64,
+    throughput_t_h_per_m: f64,
+    undersize_recovery: Option<f64>,
+    oversize_contamination: Option<f64>,
+    d50_m: Option<f64>,
+    ep_m: Option<f64>,
+    holdup_kg: f64,
+    mean_residence_s: Option<f64>,
+}
+
 /// Run `flipflow screen`.
 pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
-    let scenario = args.scenario.load()?;
-    let origin = scenario.origin();
-    let Some(screen) = scenario.screen.clone() else {
+    let base = args.scenario.load()?;
+    let origin = base.origin();
+    if base.screen.is_none() {
         bail!(
             "{origin}: screen: the world has no screen section (a deck of panels under a feed); \
              see worlds/screen_deck.ron"
         );
-    };
-    let duration = args.duration.unwrap_or(scenario.solver.duration_s);
+    }
+    let duration = args.duration.unwrap_or(base.solver.duration_s);
     if !(duration.is_finite() && duration > 0.0) {
         bail!("--duration {duration}: the simulated duration must be a positive number of seconds");
     }
-    let dir = out_dir(&args.out, &scenario);
-    let mut est = crate::budget::testbed_run(&scenario, duration, !args.no_record);
-    let n = expected_particles(&scenario, duration);
+    // Every value's scenario is built and validated before any run starts.
+    let mut variants = Vec::new();
+    match &args.vary {
+        Some(v) => {
+            let Some((path, values)) = v
+                .split_once('=')
+                .filter(|(p, v)| !p.is_empty() && !v.is_empty())
+            else {
+                bail!(
+                    "--vary {v}: expected PATH=V1,V2,…, e.g. screen.feed_rate_t_h_per_m=10,20,40"
+                );
+            };
+            for value in values.split(',') {
+                let mut s = base.clone();
+                s.apply_overrides(&[format!("{path}={value}")])?;
+                s.validate()?;
+                variants.push(Variant {
+                    vary: Some((path.to_string(), value.to_string())),
+                    scenario: s,
+                });
+            }
+        }
+        None => variants.push(Variant {
+            vary: None,
+            scenario: base.clone(),
+        }),
+    }
+    let dir = out_dir(&args.out, &base);
+    let mut est: Option<crate::budget::Estimate> = None;
+    for v in &variants {
+        let e = estimate(&v.scenario, duration, !args.no_record);
+        est = Some(match est {
+            None => e,
+            Some(mut t) => {
+                t.runs += 1;
+                t.steps_total = t.steps_total.saturating_add(e.steps_total);
+                t.cpu_s += e.cpu_s;
+                t.output_bytes = t.output_bytes.saturating_add(e.output_bytes);
+                t.memory_bytes = t.memory_bytes.max(e.memory_bytes);
+                t.particles = t.particles.max(e.particles);
+                t
+            }
+        });
+    }
+    let est = est.expect("at least one variant");
+    check_budget(&est, args.force, Some(&dir))?;
+    let stop = signals::install()?;
+    let what = format!("flipflow screen {origin}");
+    let mut summaries = Vec::new();
+    let mut rows = Vec::new();
+    let mut last_end = crate::engine::RunEnd::Completed;
+    for (k, v) in variants.iter().enumerate() {
+        if signals::received().is_some() {
+            if k == 0 {
+                return Err(ending::stopped_before_output(&what));
+            }
+            last_end = crate::engine::RunEnd::Interrupted;
+            break;
+        }
+        let d = match &v.vary {
+            Some((p, x)) => dir.join(format!("{p}={x}")),
+            None => dir.clone(),
+        };
+        let summary = run_one(&args, &v.scenario, &d, duration, stop, &est)?;
+        if let Some((p, x)) = &v.vary {
+            let r = &summary.report;
+            rows.push(StudyRow {
+                path: p.clone(),
+                value: x.clone(),
+                completed: summary.completed,
+                settled: r.window.settled,
+                throughput_t_h: r.throughput_t_h,
+                throughput_t_h_per_m: r.throughput_t_h_per_m,
+                undersize_recovery: r.separation.undersize_recovery,
+                oversize_contamination: r.separation.oversize_contamination,
+                d50_m: r.separation.d50_m,
+                ep_m: r.separation.ep_m,
+                holdup_kg: r.holdup_kg,
+                mean_residence_s: r.mean_residence_s,
+            });
+        }
+        last_end = summary.end_state.clone();
+        let complete = last_end.is_complete();
+        summaries.push(summary);
+        if !complete {
+            break;
+        }
+    }
+    let simulated_s = summaries.last().map_or(0.0, |s| s.simulated_s);
+    if args.vary.is_some() {
+        let study =
+            write_study(&dir, &rows).with_context(|| format!("writing to {}", dir.display()))?;
+        if args.json {
+            print_json(&serde_json::json!({ "study": rows, "runs": summaries, "outputs": study }))?;
+        } else {
+            for s in &summaries {
+                print_summary(s);
+            }
+            println!(
+                "study of {} over {} values:",
+                variants[0].vary.as_ref().map_or("", |v| v.0.as_str()),
+                rows.len()
+            );
+            println!(
+                "  value      t/h  recovery  contamination     d50      Ep  hold-up kg  settled"
+            );
+            for r in &rows {
+                println!(
+                    "  {:>8}  {:>7.3}  {:>8}  {:>13}  {:>7}  {:>7}  {:>10.3}  {}",
+                    r.value,
+                    r.throughput_t_h,
+                    opt_pct(r.undersize_recovery),
+                    opt_pct(r.oversize_contamination),
+                    opt_mm(r.d50_m),
+                    opt_mm(r.ep_m),
+                    r.holdup_kg,
+                    r.settled
+                );
+            }
+            for o in &study {
+                println!("wrote {}", o.display());
+            }
+        }
+    } else if let Some(s) = summaries.first() {
+        if args.json {
+            print_json(s)?;
+        } else {
+            print_summary(s);
+        }
+    }
+    ending::conclude(&last_end, &what, simulated_s)
+}
+
+/// The size of one run of `s`: the testbed's, with the particles the feed is expected
+/// to keep on the deck.
+fn estimate(
+    s: &crate::scenario::Scenario,
+    duration: f64,
+    recording: bool,
+) -> crate::budget::Estimate {
+    let mut est = crate::budget::testbed_run(s, duration, recording);
+    let n = expected_particles(s, duration);
+    let panels = s.screen.as_ref().map_or(1, |c| c.panels) as f64;
     est.particles = n;
     est.memory_bytes = est
         .memory_bytes
         .saturating_add(n.saturating_mul(crate::budget::PARTICLE_BYTES));
     est.cpu_s = est.steps_per_run as f64
-        * (screen.panels as f64 * crate::budget::DECK_STEP_S
-            + n as f64 * crate::budget::DECK_PARTICLE_STEP_S);
-    check_budget(&est, args.force, Some(&dir))?;
-    let stop = signals::install()?;
+        * (panels * crate::budget::DECK_STEP_S + n as f64 * crate::budget::DECK_PARTICLE_STEP_S);
+    est
+}
+
+/// `study.csv` and `study.png` (recovery, d50 and throughput against the value).
+fn write_study(dir: &Path, rows: &[StudyRow]) -> anyhow::Result<Vec<PathBuf>> {
+    std::fs::create_dir_all(dir)?;
+    let csv = dir.join("study.csv");
+    crate::output::write_csv(&csv, rows)?;
+    let x = |i: usize, r: &StudyRow| r.value.parse::<f64>().unwrap_or(i as f64);
+    let pts = |f: &dyn Fn(&StudyRow) -> Option<f64>| -> Vec<(f64, f64)> {
+        rows.iter()
+            .enumerate()
+            .filter_map(|(i, r)| f(r).map(|y| (x(i, r), y)))
+            .collect()
+    };
+    let label = rows.first().map_or(String::new(), |r| r.path.clone());
+    let chart = |title: &str, y: &str, p: Vec<(f64, f64)>| {
+        Chart::new(title, label.as_str(), y)
+            .with_padded_x()
+            .with(Series::line("", p.clone()))
+            .with(Series::points("", p))
+    };
+    let charts = [
+        chart(
+            "Undersize recovery",
+            "recovery (%)",
+            pts(&|r| r.undersize_recovery.map(|v| 100.0 * v)),
+        ),
+        chart(
+            "Cut size d50",
+            "d50 (mm)",
+            pts(&|r| r.d50_m.map(|v| 1e3 * v)),
+        ),
+        chart("Throughput", "t/h", pts(&|r| Some(r.throughput_t_h))),
+    ];
+    let png = dir.join("study.png");
+    crate::plot::save_png_grid(&charts, 3, &png, (600, 450))?;
+    Ok(vec![csv, png])
+}
+
+/// One run of `scenario` with every output under `dir`; its summary (also written as
+/// `screen.json`).
+fn run_one(
+    args: &ScreenArgs,
+    scenario: &crate::scenario::Scenario,
+    dir: &Path,
+    duration: f64,
+    stop: &'static std::sync::atomic::AtomicBool,
+    est: &crate::budget::Estimate,
+) -> anyhow::Result<Summary> {
+    let origin = scenario.origin();
+    let screen = scenario.screen.clone().expect("checked by the caller");
     let mut tb =
-        Testbed::new(&scenario).with_context(|| format!("building the testbed of {origin}"))?;
-    crate::screen_deck::install(&mut tb, &scenario)
+        Testbed::new(scenario).with_context(|| format!("building the testbed of {origin}"))?;
+    crate::screen_deck::install(&mut tb, scenario)
         .with_context(|| format!("building the screen deck of {origin}"))?;
     let dt = tb.dt_s();
     let steps = testbed::steps_for(duration, dt);
-    let what = format!("flipflow screen {origin}");
-    if signals::received().is_some() {
-        return Err(ending::stopped_before_output(&what));
-    }
-    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let mcap = dir.join(format!("{}.mcap", scenario.name));
     if !args.no_record {
         let mut meta = Metadata::new("screen", &scenario.to_ron(), scenario.seed, dt);
@@ -151,7 +369,7 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
             .with_context(|| format!("opening the recording {}", mcap.display()))?;
     }
     let progress = Reporter::steps("screen", steps, dt);
-    progress.announce(&est);
+    progress.announce(est);
     let started = Instant::now();
     let cpu0 = crate::dem::process_cpu_s();
     let mut observe = |p: &crate::engine::Progress| progress.set(p.step);
@@ -170,10 +388,10 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
             ending::run_end_metadata(&end, done, done as f64 * dt),
         )))
         .context("finishing the recording")?;
-    let run = ScreenRun::take(&mut tb, &scenario, end.clone());
+    let run = ScreenRun::take(&mut tb, scenario, end.clone());
     let simulated_s = done as f64 * dt;
     let mut outputs =
-        write_outputs(&dir, &run).with_context(|| format!("writing to {}", dir.display()))?;
+        write_outputs(dir, &run).with_context(|| format!("writing to {}", dir.display()))?;
     if let Some(r) = &recorded {
         outputs.push(r.path.clone());
     }
@@ -201,16 +419,12 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
         lost: run.lost,
         report: run.report.clone(),
         outputs,
+        end_state: end,
     };
     let json = serde_json::to_string_pretty(&summary).context("serialising screen.json")?;
     crate::output::write_atomic(&json_path, json.as_bytes())
         .with_context(|| format!("writing {}", json_path.display()))?;
-    if args.json {
-        print_json(&summary)?;
-    } else {
-        print_summary(&summary);
-    }
-    ending::conclude(&end, &what, simulated_s)
+    Ok(summary)
 }
 
 fn opt_mm(x: Option<f64>) -> String {

@@ -3,7 +3,9 @@
 //! PNGs and the recording with the deck's topics, no temporary file is left, and the
 //! JSON on stdout is `screen.json`; bad input (a field out of range, a world without a
 //! `screen` section) exits 1 with one line naming the file and the field and writes
-//! nothing; `flipflow run` refuses a screen world.
+//! nothing; `flipflow run` refuses a screen world; `--vary PATH=V1,V2` runs each value
+//! into its own folder and tabulates them in `study.csv`, and a malformed or unknown
+//! `--vary` is refused before any run.
 
 use crate::common;
 
@@ -122,5 +124,61 @@ fn bad_input_names_the_file_and_field_and_writes_nothing() {
         .unwrap();
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("flipflow screen"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_study_runs_each_value_into_its_folder_and_tabulates_them() {
+    let dir = common::scratch("screen", "vary");
+    let out = dir.join("out");
+    let o = Command::new(env!("CARGO_BIN_EXE_flipflow"))
+        .arg("screen")
+        .arg(world("screen_deck.ron"))
+        .args([
+            "--duration",
+            "0.4",
+            "--set",
+            "screen.panels=1",
+            "--vary",
+            "screen.feed_rate_t_h_per_m=10,30",
+            "--no-record",
+            "--json",
+            "--out",
+        ])
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let rows = v["study"].as_array().unwrap();
+    assert_eq!(rows.len(), 2);
+    assert_eq!(rows[0]["value"], "10");
+    // Three times the feed rate, about three times the throughput of a 0.4 s run.
+    let (a, b) = (
+        rows[0]["throughput_t_h"].as_f64().unwrap(),
+        rows[1]["throughput_t_h"].as_f64().unwrap(),
+    );
+    assert!(b > 2.0 * a && a > 0.0, "throughput {a} and {b} t/h");
+    for value in ["10", "30"] {
+        let d = out.join(format!("screen.feed_rate_t_h_per_m={value}"));
+        assert!(d.join("screen.json").exists() && d.join("partition.csv").exists());
+    }
+    let csv = std::fs::read_to_string(out.join("study.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    assert!(std::fs::metadata(out.join("study.png")).unwrap().len() > 0);
+    // A malformed or unknown --vary is refused before anything runs.
+    for bad in ["screen.panels", "screen.no_such_field=1,2"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_flipflow"))
+            .arg("screen")
+            .arg(world("screen_deck.ron"))
+            .args(["--vary", bad, "--out"])
+            .arg(dir.join("bad"))
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(1));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
+        assert!(!dir.join("bad").exists());
+    }
     std::fs::remove_dir_all(&dir).unwrap();
 }
