@@ -19,6 +19,18 @@ fn apply_x(phys: &mut Physics, links: &Query<&BodyLink>, body: Entity, force_n: 
     }
 }
 
+/// Push the frames `(main, floating)` along x by `forces_n` (a deck's forces on them),
+/// for every world that couples a deck to the x-only frames.
+pub(crate) fn push_frames_x(
+    phys: &mut Physics,
+    links: &Query<&BodyLink>,
+    (main, floating): (Entity, Entity),
+    (on_main_n, on_floating_n): (f64, f64),
+) {
+    apply_x(phys, links, main, on_main_n);
+    apply_x(phys, links, floating, on_floating_n);
+}
+
 /// Apply the deck's forces of the previous step to the frames (× copies).
 pub(super) fn deck_frame_forces(
     deck: Res<DeckState>,
@@ -26,13 +38,14 @@ pub(super) fn deck_frame_forces(
     links: Query<&BodyLink>,
     mut element: Query<&mut ElementForce, With<DeckElement>>,
 ) {
-    let (main, floating) = deck.frames;
-    apply_x(&mut phys, &links, main, deck.copies * deck.force_main_n);
-    apply_x(
+    push_frames_x(
         &mut phys,
         &links,
-        floating,
-        deck.copies * deck.force_floating_n,
+        deck.frames,
+        (
+            deck.copies * deck.force_main_n,
+            deck.copies * deck.force_floating_n,
+        ),
     );
     // The panel channel's sign: the force resisting x2 (+F on main, −F on floating).
     for mut f in &mut element {

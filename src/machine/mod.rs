@@ -67,6 +67,7 @@ mod screening;
 mod state;
 
 pub use bench::bench_figures;
+pub(crate) use coupling::push_frames_x;
 pub use install::{MAX_DECK_DT_S, deck_substeps, install};
 pub use recording::DECK_SCENE_TOPIC;
 pub use run::{MachineRun, simulate};

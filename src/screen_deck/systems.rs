@@ -22,14 +22,6 @@ pub(super) struct ScreenElement;
 /// How far behind the back wall a particle counts as lost, m.
 const BEHIND_BACK_WALL_M: f64 = 0.05;
 
-fn apply_x(phys: &mut Physics, links: &Query<&BodyLink>, body: Entity, force_n: f64) {
-    if let Ok(link) = links.get(body)
-        && let Some(rb) = phys.0.bodies.get_mut(link.0)
-    {
-        rb.add_force(Vector::new(force_n, 0.0, 0.0), false);
-    }
-}
-
 /// Apply the deck's forces of the previous step to the frames (× copies).
 pub(super) fn frame_forces(
     deck: Res<ScreenDeckState>,
@@ -37,13 +29,14 @@ pub(super) fn frame_forces(
     links: Query<&BodyLink>,
     mut element: Query<&mut ElementForce, With<ScreenElement>>,
 ) {
-    let (main, floating) = deck.frames;
-    apply_x(&mut phys, &links, main, deck.copies * deck.force_main_n);
-    apply_x(
+    crate::machine::push_frames_x(
         &mut phys,
         &links,
-        floating,
-        deck.copies * deck.force_floating_n,
+        deck.frames,
+        (
+            deck.copies * deck.force_main_n,
+            deck.copies * deck.force_floating_n,
+        ),
     );
     for mut f in &mut element {
         f.0 = -deck.copies * deck.force_floating_n;
