@@ -5,7 +5,8 @@
 #   scripts/foxglove_snapshots.sh [--docs] [OUT_DIR]      (default OUT_DIR: target/foxglove-snapshots)
 #
 # Records worlds/frames.ron (2 s), worlds/loaded_screening.ron (1 s), the lumped
-# model of worlds/baseline.ron and worlds/machine_3d.ron (2 s), opens each with its layout (the loaded one also paused
+# model of worlds/baseline.ron, worlds/machine_3d.ron (2 s) and `flipflow screen
+# worlds/screen_deck.ron` (1.5 s), opens each with its layout (the loaded one also paused
 # at 0.50 s and 0.54 s, a seek to the middle with x2 near its largest and its smallest)
 # and writes NAME.png, NAME-panelN.png, NAME-problems.png and NAME.log per shot. Exits 1
 # when the viewer's Problems tab does not say "No problems found" or the page reports an
@@ -72,6 +73,8 @@ rm -rf "$WWW" && mkdir -p "$WWW/vendor" "$WWW/layouts"
 "$FLIPFLOW" run worlds/frames.ron --duration 2 --out "$WWW/frames.mcap" | tail -1
 "$FLIPFLOW" run worlds/loaded_screening.ron --duration 1 --out "$WWW/loaded.mcap" | tail -1
 "$FLIPFLOW" run worlds/machine_3d.ron --duration 2 --out "$WWW/machine3d.mcap" | tail -1
+"$FLIPFLOW" screen worlds/screen_deck.ron --duration 1.5 --out "$WWW/screen" | grep 'screen_deck.mcap'
+mv "$WWW/screen/screen_deck.mcap" "$WWW/screen.mcap" && rm -rf "$WWW/screen"
 "$FLIPFLOW" lumped worlds/baseline.ron --out "$WWW/lumped" | grep 'lumped.mcap'
 mv "$WWW/lumped/lumped.mcap" "$WWW/lumped.mcap" && rm -rf "$WWW/lumped"
 cp scripts/foxglove/index.html scripts/foxglove/host.js "$WWW/"
@@ -90,12 +93,13 @@ node "$CACHE/driver/snapshot.mjs" "$WWW" "$OUT" \
   loaded-taut=loaded.mcap,flipflow_loaded,seek=0.50 \
   loaded-slack=loaded.mcap,flipflow_loaded,seek=0.54 \
   lumped=lumped.mcap,flipflow_lumped \
-  machine3d=machine3d.mcap,flipflow_3d
+  machine3d=machine3d.mcap,flipflow_3d \
+  screen=screen.mcap,flipflow_screen,seek=1.4
 status=$?
 set -e
 if [ "$DOCS" = 1 ] && [ "$status" = 0 ]; then
   mkdir -p docs/figures/foxglove
-  for s in testbed loaded-taut lumped machine3d; do cp "$OUT/$s.png" docs/figures/foxglove/; done
+  for s in testbed loaded-taut lumped machine3d screen; do cp "$OUT/$s.png" docs/figures/foxglove/; done
   # the loaded layout's 3D panel (the first panel) at the two seeks
   cp "$OUT/loaded-taut-panel0.png" docs/figures/foxglove/loaded-taut-3d.png
   cp "$OUT/loaded-slack-panel0.png" docs/figures/foxglove/loaded-slack-3d.png

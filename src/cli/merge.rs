@@ -1,5 +1,5 @@
-//! `flipflow merge DIR…`: the shards of one study (`--shard I/N` runs of `sweep` or
-//! `identify`, [`super::shard`]) into the files a single run of the study writes.
+//! `flipflow merge DIR…`: the shards of one study (`--shard I/N` runs of `sweep`,
+//! `identify` or `screen --vary`, [`super::shard`]) into the files a single run of the study writes.
 //!
 //! Every shard is checked before anything is written: one study identity, one shard
 //! count, each shard once, none missing, each complete. A refusal is one line naming
@@ -69,6 +69,7 @@ pub fn run(args: MergeArgs) -> anyhow::Result<()> {
     let (files, result) = match m.command.as_str() {
         "sweep" => super::sweep::merge(&found, &out)?,
         "identify" => super::identify::merge(&found, &out)?,
+        "screen" => super::screen::merge(&found, &out)?,
         other => bail!(
             "{}: shards of `flipflow {other}`, which this flipflow cannot merge; merge them with the version that wrote them",
             found[0].path().display()

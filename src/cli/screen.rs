@@ -12,7 +12,12 @@
 //! one line naming the file and field (exit 1).
 //!
 //! `--vary PATH=V1,V2,…`: one run per value (all validated first), each into
-//! `DIR/PATH=V/`, and `study.csv` and `study.png` in `DIR`.
+//! `DIR/PATH=V/`, and `study.csv` and `study.png` in `DIR`. With `--shard I/N` (or
+//! `auto` in a job array, [`super::shard`]) a study runs the values whose index modulo
+//! N is I into `DIR/shard-I-of-N/` (their run folders, the shard's own `study.csv` and
+//! `study.png`, and `shard.json` last); `flipflow merge DIR` copies the run folders into
+//! `DIR` and writes the whole study's `study.csv` and `study.png` ([`merge`]). A shard
+//! already complete is skipped on a re-run.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -23,6 +28,7 @@ use clap::Args;
 use crate::cli::common::{ScenarioArgs, check_budget, out_dir, print_json};
 use crate::cli::ending;
 use crate::cli::progress::Reporter;
+use crate::cli::shard::{self, Manifest};
 use crate::cli::signals;
 use crate::engine::{Divergence, RunOptions};
 use crate::plot::{Chart, Series, save_png};
@@ -53,6 +59,12 @@ pub struct ScreenArgs {
     /// study.png (recovery, d50, throughput against the value) in DIR.
     #[arg(long, value_name = "PATH=V1,V2,…")]
     pub vary: Option<String>,
+    /// With --vary: run only shard I of N (the values whose index modulo N is I,
+    /// 0-based) into DIR/shard-I-of-N/, for job arrays; `auto` takes the scheduler's
+    /// array index (Slurm, Kubernetes). `flipflow merge DIR` makes the whole study's
+    /// files from the shards.
+    #[arg(long, value_name = "I/N|auto")]
+    pub shard: Option<String>,
     /// Run even beyond the step and CPU-time limits (not the memory and disk ones).
     #[arg(long)]
     pub force: bool,
@@ -117,8 +129,17 @@ struct Variant {
     scenario: crate::scenario::Scenario,
 }
 
+/// What a screen study shard's manifest holds for [`merge`].
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
+struct ShardData {
+    /// The varied field.
+    path: String,
+    /// Every value of the study, in order.
+    values: Vec<String>,
+}
+
 /// One row of `study.csv`.
-#[derive(Debug, serde::Serialize)]
+#[derive(Debug, serde::Serialize, serde::Deserialize)]
 struct StudyRow {
     path: String,
     value: String,
@@ -176,6 +197,50 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
         }),
     }
     let dir = out_dir(&args.out, &base);
+    let shard = shard::resolve(args.shard.as_deref())?;
+    if shard.is_some() && args.vary.is_none() {
+        bail!(
+            "--shard splits a --vary study into job-array tasks; give --vary PATH=V1,V2,… or drop --shard"
+        );
+    }
+    let study = shard::study_id(
+        "screen",
+        &[
+            format!("{:x}:{}", duration.to_bits(), args.no_record),
+            args.vary.clone().unwrap_or_default(),
+        ]
+        .into_iter()
+        .chain(variants.iter().map(|v| v.scenario.to_ron()))
+        .collect::<Vec<_>>(),
+    );
+    if let Some(sh) = shard
+        && let Some(done) = shard::already_complete(&dir, sh, &study)
+    {
+        println!(
+            "shard {sh} of this study is already complete ({}); skipped (remove its folder to run it again)",
+            done.display()
+        );
+        return Ok(());
+    }
+    let all_values: Vec<String> = variants
+        .iter()
+        .filter_map(|v| v.vary.as_ref().map(|(_, x)| x.clone()))
+        .collect();
+    let items = variants.len();
+    if let Some(sh) = shard {
+        variants = variants
+            .into_iter()
+            .enumerate()
+            .filter(|(k, _)| sh.owns(*k))
+            .map(|(_, v)| v)
+            .collect();
+    }
+    // A shard's runs and tables go into its own folder.
+    let study_dir = dir.clone();
+    let dir = match shard {
+        Some(sh) => sh.dir(&study_dir),
+        None => study_dir.clone(),
+    };
     let mut est: Option<crate::budget::Estimate> = None;
     for v in &variants {
         let e = estimate(&v.scenario, duration, !args.no_record);
@@ -192,7 +257,37 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
             }
         });
     }
-    let est = est.expect("at least one variant");
+    let Some(est) = est else {
+        // More shards than values: this one has none; it completes at once.
+        let sh = shard.expect("only a shard can own no value");
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        write_study(&dir, &[]).with_context(|| format!("writing to {}", dir.display()))?;
+        let path = args
+            .vary
+            .as_deref()
+            .and_then(|v| v.split_once('='))
+            .map_or("", |p| p.0);
+        Manifest {
+            format: shard::FORMAT.into(),
+            command: "screen".into(),
+            study,
+            what: format!(
+                "flipflow screen {origin} --vary {}",
+                args.vary.clone().unwrap_or_default()
+            ),
+            shard: sh,
+            items,
+            complete: true,
+            end: crate::engine::RunEnd::Completed.label().into(),
+            data: serde_json::to_value(ShardData {
+                path: path.to_string(),
+                values: all_values,
+            })?,
+        }
+        .write(&dir)?;
+        println!("{origin}: shard {sh}: none of the study's {items} values");
+        return Ok(());
+    };
     check_budget(&est, args.force, Some(&dir))?;
     let stop = signals::install()?;
     let what = format!("flipflow screen {origin}");
@@ -238,8 +333,31 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
     }
     let simulated_s = summaries.last().map_or(0.0, |s| s.simulated_s);
     if args.vary.is_some() {
-        let study =
+        let mut study_files =
             write_study(&dir, &rows).with_context(|| format!("writing to {}", dir.display()))?;
+        if let Some(sh) = shard {
+            let ran_all = rows.len() == variants.len();
+            let manifest = Manifest {
+                format: shard::FORMAT.into(),
+                command: "screen".into(),
+                study: study.clone(),
+                what: format!(
+                    "flipflow screen {origin} --vary {}",
+                    args.vary.clone().unwrap_or_default()
+                ),
+                shard: sh,
+                items,
+                complete: ran_all && last_end.is_complete(),
+                end: last_end.label().into(),
+                data: serde_json::to_value(ShardData {
+                    path: rows.first().map_or(String::new(), |r| r.path.clone()),
+                    values: all_values.clone(),
+                })?,
+            }
+            .write(&dir)?;
+            study_files.push(manifest);
+        }
+        let study = study_files;
         if args.json {
             print_json(&serde_json::json!({ "study": rows, "runs": summaries, "outputs": study }))?;
         } else {
@@ -677,4 +795,95 @@ fn write_outputs(dir: &Path, run: &ScreenRun) -> anyhow::Result<Vec<PathBuf>> {
     save_png(&chart, &p, size)?;
     out.push(p);
     Ok(out)
+}
+
+/// `flipflow merge` of screen study shards (`found`: complete, one study, in shard
+/// order): every shard's run folders copied into `out` (each file under a temporary
+/// name, renamed when whole), and the whole study's `study.csv` and `study.png` — the
+/// files a single `--vary` run writes.
+pub fn merge(found: &[shard::Found], out: &Path) -> anyhow::Result<super::merge::Merged> {
+    let first = &found[0];
+    let data: ShardData = first.manifest.data(&first.path())?;
+    let total = data.values.len();
+    let mut rows: Vec<Option<StudyRow>> = (0..total).map(|_| None).collect();
+    let mut copies: Vec<(PathBuf, PathBuf)> = Vec::new();
+    // Every shard is read and checked before anything is written.
+    for f in found {
+        let d: ShardData = f.manifest.data(&f.path())?;
+        if d.path != data.path || d.values != data.values {
+            bail!(
+                "{}: the varied field or its values differ from {}'s; re-run the shard",
+                f.path().display(),
+                first.path().display()
+            );
+        }
+        let csv_path = f.dir.join("study.csv");
+        let mut r = csv::Reader::from_path(&csv_path)
+            .with_context(|| format!("{}: cannot read; re-run the shard", csv_path.display()))?;
+        let mine: Vec<StudyRow> = r.deserialize().collect::<Result<_, _>>().with_context(|| {
+            format!(
+                "{}: not a screen study table; re-run the shard",
+                csv_path.display()
+            )
+        })?;
+        let owned = f.manifest.shard.items(total);
+        if mine.len() != owned.len() {
+            bail!(
+                "{}: {} rows, shard {} of {total} values has {}; re-run the shard",
+                csv_path.display(),
+                mine.len(),
+                f.manifest.shard,
+                owned.len()
+            );
+        }
+        for (row, k) in mine.into_iter().zip(owned) {
+            if row.value != data.values[k] || row.path != d.path {
+                bail!(
+                    "{}: a row for {}={} where {}={} was expected; re-run the shard",
+                    csv_path.display(),
+                    row.path,
+                    row.value,
+                    d.path,
+                    data.values[k]
+                );
+            }
+            let name = format!("{}={}", d.path, row.value);
+            let run_dir = f.dir.join(&name);
+            if !run_dir.is_dir() {
+                bail!(
+                    "{}: the run folder is missing; re-run the shard",
+                    run_dir.display()
+                );
+            }
+            copies.push((run_dir, out.join(&name)));
+            rows[k] = Some(row);
+        }
+    }
+    let rows: Vec<StudyRow> = rows.into_iter().flatten().collect();
+    if rows.len() != total {
+        bail!(
+            "{}: the shards hold {} of the study's {total} values; run the missing shards",
+            out.display(),
+            rows.len()
+        );
+    }
+    let mut files = Vec::new();
+    for (from, to) in &copies {
+        std::fs::create_dir_all(to).with_context(|| format!("creating {}", to.display()))?;
+        let mut entries: Vec<PathBuf> = std::fs::read_dir(from)
+            .with_context(|| format!("reading {}", from.display()))?
+            .map(|e| e.map(|e| e.path()))
+            .collect::<Result<_, _>>()?;
+        entries.sort();
+        for file in entries.iter().filter(|p| p.is_file()) {
+            let dest = to.join(file.file_name().expect("a file name"));
+            let bytes =
+                std::fs::read(file).with_context(|| format!("reading {}", file.display()))?;
+            crate::output::write_atomic(&dest, &bytes)
+                .with_context(|| format!("writing {}", dest.display()))?;
+        }
+        files.push(to.clone());
+    }
+    files.extend(write_study(out, &rows).with_context(|| format!("writing to {}", out.display()))?);
+    Ok((files, None))
 }

@@ -324,3 +324,102 @@ fn the_array_index_is_read_only_when_asked_for() {
     assert!(!success && err.contains("SLURM_ARRAY_TASK_ID"), "{err}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A screen study of three inclinations, 0.2 s each, without recordings.
+fn screen_args<'a>(out: &'a str, extra: &[&'a str]) -> Vec<&'a str> {
+    let mut a = vec![
+        "screen",
+        "worlds/screen_deck.ron",
+        "--duration",
+        "0.2",
+        "--no-record",
+        "--vary",
+        "screen.inclination_deg=4,8,12",
+        "--out",
+        out,
+    ];
+    a.extend_from_slice(extra);
+    a
+}
+
+/// `screen.json` without its wall-clock figures and its own output paths (which name
+/// the folder the run wrote in).
+fn screen_json_without_wall_clock(p: &Path) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_slice(&read(p)).unwrap();
+    for k in [
+        "wall_s",
+        "sim_s_per_wall_s",
+        "cpu_per_particle_step_us",
+        "outputs",
+    ] {
+        assert!(v.get(k).is_some(), "{}: no {k}", p.display());
+        v.as_object_mut().unwrap().remove(k);
+    }
+    v
+}
+
+#[test]
+fn screen_study_shards_merge_to_the_single_run_bit_for_bit() {
+    let dir = common::scratch("study_shards", "screen");
+    let single = dir.join("single");
+    ok(&screen_args(single.to_str().unwrap(), &[]));
+    let runs = [
+        "screen.inclination_deg=4",
+        "screen.inclination_deg=8",
+        "screen.inclination_deg=12",
+    ];
+    // 2 does not divide the 3 values; with 4 one shard has none.
+    for n in [2usize, 4] {
+        let study = dir.join(format!("n{n}"));
+        let s = study.to_str().unwrap();
+        for i in 0..n {
+            let shard = format!("{i}/{n}");
+            ok(&screen_args(s, &["--shard", &shard]));
+        }
+        // A complete shard is skipped on a re-run.
+        let first = format!("0/{n}");
+        let again = ok(&screen_args(s, &["--shard", &first]));
+        assert!(again.contains("already complete"), "{again}");
+        let merged = ok(&["merge", s]);
+        assert!(merged.contains(&format!("merged {n} shard(s)")), "{merged}");
+        for f in ["study.csv", "study.png"] {
+            assert!(
+                read(&study.join(f)) == read(&single.join(f)),
+                "{f} merged from {n} shards differs from the single run's"
+            );
+        }
+        for run in runs {
+            for f in [
+                "partition.csv",
+                "passing_along_deck.csv",
+                "screen_bins.csv",
+                "partition.png",
+                "passing_along_deck.png",
+                "holdup_rates.png",
+                "bed_depth.png",
+            ] {
+                let (a, b) = (single.join(run).join(f), study.join(run).join(f));
+                assert!(read(&a) == read(&b), "{run}/{f}: {n} shards");
+            }
+            assert_eq!(
+                screen_json_without_wall_clock(&single.join(run).join("screen.json")),
+                screen_json_without_wall_clock(&study.join(run).join("screen.json")),
+                "{run}/screen.json: {n} shards"
+            );
+        }
+    }
+    // --shard without --vary: one run, nothing to split.
+    let (success, _, err) = flipflow(&[
+        "screen",
+        "worlds/screen_deck.ron",
+        "--duration",
+        "0.2",
+        "--shard",
+        "0/2",
+        "--out",
+        dir.join("none").to_str().unwrap(),
+    ]);
+    assert!(!success && err.contains("--vary"), "{err}");
+    assert!(!dir.join("none").exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -40,6 +40,11 @@ fn cases() -> Vec<Case> {
             subject: &["ground", "main_frame", "floating_frame"],
         },
         Case {
+            layout: "flipflow_screen",
+            recording: record_screen,
+            subject: &["panel", "deck_walls"],
+        },
+        Case {
             layout: "flipflow_lumped",
             recording: record_lumped,
             subject: &[],
@@ -51,6 +56,27 @@ fn cases() -> Vec<Case> {
 /// return the MCAP bytes.
 fn record_testbed(world: &str, particles: Option<usize>, steps: u64) -> Vec<u8> {
     crate::common::record_testbed(world, particles, |_| steps).0
+}
+
+/// What `flipflow screen worlds/screen_deck.ron --duration 0.2` records.
+fn record_screen() -> Vec<u8> {
+    let dir = std::env::temp_dir().join(format!("flipflow-layout-screen-{}", std::process::id()));
+    let o = std::process::Command::new(env!("CARGO_BIN_EXE_flipflow"))
+        .args([
+            "screen",
+            "worlds/screen_deck.ron",
+            "--duration",
+            "0.2",
+            "--out",
+        ])
+        .arg(&dir)
+        .current_dir(ROOT)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let bytes = std::fs::read(dir.join("screen_deck.mcap")).unwrap();
+    std::fs::remove_dir_all(&dir).unwrap();
+    bytes
 }
 
 /// What `flipflow lumped worlds/baseline.ron` writes as `lumped.mcap`, for 0.3 s.
