@@ -237,3 +237,39 @@ fn sigterm_keeps_the_points_a_sweep_finished() {
     assert!(rows > 0 && rows < 3000, "{rows} points");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn sigterm_finishes_a_screen_run() {
+    // The scheduler's time limit on a screening run: every output written for the part
+    // that ran, marked incomplete.
+    let dir = scratch("sig-screen");
+    let out = dir.join("out");
+    let stdout = stop_with(
+        &dir,
+        &[
+            "screen",
+            &world("screen_deck.ron"),
+            "--duration",
+            "60",
+            "--json",
+            "--out",
+            out.to_str().unwrap(),
+        ],
+        "flipflow screen: t = ",
+        "TERM",
+    );
+    let s = summary(&stdout);
+    assert_eq!(s["completed"], false);
+    assert_eq!(s["end"], "interrupted");
+    assert_eq!(s["reason"], "SIGTERM");
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("screen.json")).unwrap()).unwrap();
+    assert_eq!(json["steps"], s["steps"]);
+    let end = check_mcap(&out.join("screen_deck.mcap"));
+    assert_eq!(end["complete"], "false", "{end}");
+    assert_eq!(end["end"], "interrupted");
+    for f in ["partition.csv", "passing_along_deck.csv", "screen_bins.csv"] {
+        check_csv(&out.join(f), false);
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
