@@ -32,14 +32,18 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     ];
     // Without --full, the steady DEM tray at 800 and 3 200 particles runs only when
     // asked for (`--only dem-steady`, f64 and f32 worlds, ~4 CPU-minutes); --full adds 12 800.
-    let groups: Vec<Group> = if !args.full && args.only.as_deref() == Some("dem-steady") {
-        vec![("dem-steady", || {
+    // Likewise the default screen deck at steady state (`--only screen`, ~3 wall-minutes:
+    // 7 s simulated to reach it).
+    let groups: Vec<Group> = match args.only.as_deref() {
+        Some("dem-steady") if !args.full => vec![("dem-steady", || {
             Ok(crate::dem::bench::steady_figures(
                 &crate::dem::bench::STEADY_COUNTS,
             ))
-        })]
-    } else {
-        groups
+        })],
+        Some("screen") if !args.full => {
+            vec![("screen", crate::screen_deck::bench::bench_figures)]
+        }
+        _ => groups,
     };
     // Long benchmarks (minutes on two cores) run only with --full.
     let long: Vec<Group> = vec![
@@ -52,6 +56,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         }),
         ("panel", || Ok(crate::panel::bench_figures())),
         ("machine", crate::machine::bench_figures),
+        ("screen", crate::screen_deck::bench::bench_figures),
     ];
     // The largest workload: the loaded machine's 12 800 particles with --full.
     let mut estimate = crate::budget::Estimate::new("flipflow bench");

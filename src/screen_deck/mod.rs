@@ -42,6 +42,7 @@
 //! that leaves otherwise (over a baffle, behind the back wall) is removed and counted
 //! as lost.
 
+pub mod bench;
 mod build;
 mod report;
 mod run;
