@@ -62,7 +62,7 @@ mod coupling;
 mod install;
 mod recording;
 mod run;
-mod scene;
+pub(crate) mod scene;
 mod screening;
 mod state;
 

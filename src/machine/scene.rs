@@ -59,7 +59,8 @@ fn size_ranks(spawned: &[crate::dem::SpawnedParticle]) -> Vec<usize> {
         .collect()
 }
 
-fn v3(v: Vector) -> Vector3 {
+/// A rapier vector as a Foxglove one.
+pub(crate) fn v3(v: Vector) -> Vector3 {
     Vector3 {
         x: v.x,
         y: v.y,
@@ -79,8 +80,40 @@ fn pose(p: Vector, q: rapier3d_f64::prelude::Rotation) -> Pose {
     }
 }
 
-fn colour(r: f64, g: f64, b: f64, a: f64) -> Option<Color> {
+/// An RGB colour `(r, g, b)` with opacity `a`.
+pub(crate) fn colour((r, g, b): (f64, f64, f64), a: f64) -> Option<Color> {
     Some(Color { r, g, b, a })
+}
+
+/// A deck's three scene entities at `stamp` in the world frame: `panel` (the
+/// segments' cubes), `deck_walls` and `particles` — the ids the loaded and the screen
+/// layouts frame.
+pub(crate) fn deck_scene(
+    stamp: Option<foxglove::messages::Timestamp>,
+    cubes: Vec<CubePrimitive>,
+    walls: Vec<CubePrimitive>,
+    spheres: Vec<SpherePrimitive>,
+) -> Vec<SceneEntity> {
+    let entity = |id: &str| SceneEntity {
+        timestamp: stamp,
+        frame_id: WORLD_FRAME.to_string(),
+        id: id.to_string(),
+        ..Default::default()
+    };
+    vec![
+        SceneEntity {
+            cubes,
+            ..entity("panel")
+        },
+        SceneEntity {
+            cubes: walls,
+            ..entity("deck_walls")
+        },
+        SceneEntity {
+            spheres,
+            ..entity("particles")
+        },
+    ]
 }
 
 /// Scene entities of `deck` at time `t_s`: `panel` (segments, each coloured by the
@@ -110,11 +143,11 @@ pub fn deck_entities(
             let b = &world.bodies[*h];
             // Segment i lies between links i and i + 1.
             let t = 0.5 * (links[i].tension_n + links[i + 1].tension_n);
-            let (r, g, bl) = tension_colour(t / area_m2);
+            let c = tension_colour(t / area_m2);
             CubePrimitive {
                 pose: Some(pose(b.translation(), *b.rotation())),
                 size: Some(seg_size),
-                color: colour(r, g, bl, 1.0),
+                color: colour(c, 1.0),
             }
         })
         .collect();
@@ -127,7 +160,7 @@ pub fn deck_entities(
             Some(CubePrimitive {
                 pose: Some(pose(c.translation(), c.rotation())),
                 size: Some(v3(half * 2.0)),
-                color: colour(0.6, 0.6, 0.65, 0.15),
+                color: colour((0.6, 0.6, 0.65), 0.15),
             })
         })
         .collect();
@@ -141,35 +174,16 @@ pub fn deck_entities(
         .filter(|(_, a)| **a)
         .map(|((h, s), _)| {
             let b = &world.bodies[*h];
-            let (r, g, bl) = CLASS_COLOURS[rank[s.class].min(CLASS_COLOURS.len() - 1)];
+            let c = CLASS_COLOURS[rank[s.class].min(CLASS_COLOURS.len() - 1)];
             let d = 2.0 * s.radius_m;
             SpherePrimitive {
                 pose: Some(pose(b.translation(), *b.rotation())),
                 size: Some(Vector3 { x: d, y: d, z: d }),
-                color: colour(r, g, bl, 1.0),
+                color: colour(c, 1.0),
             }
         })
         .collect();
-    let entity = |id: &str| SceneEntity {
-        timestamp: stamp,
-        frame_id: WORLD_FRAME.to_string(),
-        id: id.to_string(),
-        ..Default::default()
-    };
-    vec![
-        SceneEntity {
-            cubes,
-            ..entity("panel")
-        },
-        SceneEntity {
-            cubes: walls,
-            ..entity("deck_walls")
-        },
-        SceneEntity {
-            spheres,
-            ..entity("particles")
-        },
-    ]
+    deck_scene(stamp, cubes, walls, spheres)
 }
 
 #[cfg(test)]

@@ -4,15 +4,13 @@
 //! axes; the scene turns it by the inclination about the first clamp A, so the deck
 //! is drawn falling towards its discharge end.
 
-use foxglove::messages::{
-    Color, CubePrimitive, Pose, Quaternion, SceneEntity, SpherePrimitive, Vector3,
-};
+use foxglove::messages::{CubePrimitive, Pose, Quaternion, SceneEntity, SpherePrimitive, Vector3};
 use rapier3d_f64::prelude::{Rotation, Vector};
 
 use super::state::ScreenDeckState;
+use crate::machine::scene::{colour, deck_scene, v3};
 use crate::machine::tension_colour;
 use crate::record::{foxglove_timestamp, sim_time_ns};
-use crate::testbed::recording::WORLD_FRAME;
 
 /// Colours of the feed's size classes, finest first (yellow, orange, red, purple,
 /// blue, navy; further classes repeat the last).
@@ -24,23 +22,6 @@ pub const CLASS_COLOURS: [(f64, f64, f64); 6] = [
     (0.20, 0.45, 0.80),
     (0.12, 0.20, 0.50),
 ];
-
-fn v3(v: Vector) -> Vector3 {
-    Vector3 {
-        x: v.x,
-        y: v.y,
-        z: v.z,
-    }
-}
-
-fn colour(c: (f64, f64, f64), a: f64) -> Option<Color> {
-    Some(Color {
-        r: c.0,
-        g: c.1,
-        b: c.2,
-        a,
-    })
-}
 
 /// Scene entities of the deck at `t_s`: `panel`, `deck_walls`, `particles`.
 pub(super) fn entities(deck: &ScreenDeckState, t_s: f64) -> Vec<SceneEntity> {
@@ -107,24 +88,5 @@ pub(super) fn entities(deck: &ScreenDeckState, t_s: f64) -> Vec<SceneEntity> {
             })
         })
         .collect();
-    let entity = |id: &str| SceneEntity {
-        timestamp: stamp,
-        frame_id: WORLD_FRAME.to_string(),
-        id: id.to_string(),
-        ..Default::default()
-    };
-    vec![
-        SceneEntity {
-            cubes,
-            ..entity("panel")
-        },
-        SceneEntity {
-            cubes: walls,
-            ..entity("deck_walls")
-        },
-        SceneEntity {
-            spheres,
-            ..entity("particles")
-        },
-    ]
+    deck_scene(stamp, cubes, walls, spheres)
 }
