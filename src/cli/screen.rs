@@ -165,10 +165,8 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
              see worlds/screen_deck.ron"
         );
     }
-    let duration = args.duration.unwrap_or(base.solver.duration_s);
-    if !(duration.is_finite() && duration > 0.0) {
-        bail!("--duration {duration}: the simulated duration must be a positive number of seconds");
-    }
+    let duration =
+        crate::cli::common::checked_duration(args.duration.unwrap_or(base.solver.duration_s))?;
     // Every value's scenario is built and validated before any run starts.
     let mut variants = Vec::new();
     match &args.vary {
@@ -257,34 +255,39 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
             }
         });
     }
-    let Some(est) = est else {
-        // More shards than values: this one has none; it completes at once.
-        let sh = shard.expect("only a shard can own no value");
-        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
-        write_study(&dir, &[]).with_context(|| format!("writing to {}", dir.display()))?;
-        let path = args
-            .vary
-            .as_deref()
-            .and_then(|v| v.split_once('='))
-            .map_or("", |p| p.0);
+    // The shard's manifest, written last into its folder.
+    let varied = args
+        .vary
+        .as_deref()
+        .and_then(|v| v.split_once('='))
+        .map_or("", |p| p.0)
+        .to_string();
+    let write_manifest = |sh: shard::Shard, complete: bool, end: &crate::engine::RunEnd| {
         Manifest {
             format: shard::FORMAT.into(),
             command: "screen".into(),
-            study,
+            study: study.clone(),
             what: format!(
                 "flipflow screen {origin} --vary {}",
                 args.vary.clone().unwrap_or_default()
             ),
             shard: sh,
             items,
-            complete: true,
-            end: crate::engine::RunEnd::Completed.label().into(),
+            complete,
+            end: end.label().into(),
             data: serde_json::to_value(ShardData {
-                path: path.to_string(),
-                values: all_values,
+                path: varied.clone(),
+                values: all_values.clone(),
             })?,
         }
-        .write(&dir)?;
+        .write(&dir)
+    };
+    let Some(est) = est else {
+        // More shards than values: this one has none; it completes at once.
+        let sh = shard.expect("only a shard can own no value");
+        std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+        write_study(&dir, &[]).with_context(|| format!("writing to {}", dir.display()))?;
+        write_manifest(sh, true, &crate::engine::RunEnd::Completed)?;
         println!("{origin}: shard {sh}: none of the study's {items} values");
         return Ok(());
     };
@@ -337,24 +340,7 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
             write_study(&dir, &rows).with_context(|| format!("writing to {}", dir.display()))?;
         if let Some(sh) = shard {
             let ran_all = rows.len() == variants.len();
-            let manifest = Manifest {
-                format: shard::FORMAT.into(),
-                command: "screen".into(),
-                study: study.clone(),
-                what: format!(
-                    "flipflow screen {origin} --vary {}",
-                    args.vary.clone().unwrap_or_default()
-                ),
-                shard: sh,
-                items,
-                complete: ran_all && last_end.is_complete(),
-                end: last_end.label().into(),
-                data: serde_json::to_value(ShardData {
-                    path: rows.first().map_or(String::new(), |r| r.path.clone()),
-                    values: all_values.clone(),
-                })?,
-            }
-            .write(&dir)?;
+            let manifest = write_manifest(sh, ran_all && last_end.is_complete(), &last_end)?;
             study_files.push(manifest);
         }
         let study = study_files;
