@@ -9,7 +9,7 @@ use super::state::{DeckElement, DeckState, contents_momentum_x};
 use crate::panel::End;
 use crate::testbed::TestbedError;
 use crate::testbed::components::{BodyLink, ElementForce, Kinematics};
-use crate::testbed::resources::{Physics, RecordingSlot, StepClock};
+use crate::testbed::resources::{Frames3dState, Physics, RecordingSlot, StepClock};
 
 fn apply_x(phys: &mut Physics, links: &Query<&BodyLink>, body: Entity, force_n: f64) {
     if let Ok(link) = links.get(body)
@@ -37,7 +37,16 @@ pub(super) fn deck_frame_forces(
     mut phys: ResMut<Physics>,
     links: Query<&BodyLink>,
     mut element: Query<&mut ElementForce, With<DeckElement>>,
+    frames_3d: Option<ResMut<Frames3dState>>,
 ) {
+    if let (Some(c), Some(mut f3)) = (&deck.frames_3d, frames_3d) {
+        let w = &c.wrenches;
+        w.apply(&mut phys.0, &c.handles, deck.copies, c.o_m);
+        // The panel channel (about the equilibrium), as on the x-only frames: the
+        // force resisting x2.
+        f3.forces[4] = -deck.copies * w.force_n[1].x + c.static_floating_x_n;
+        return;
+    }
     push_frames_x(
         &mut phys,
         &links,
@@ -68,7 +77,12 @@ pub(super) fn deck_drive(
     clock: Res<StepClock>,
     mut deck: ResMut<DeckState>,
     kin: Query<&Kinematics>,
+    phys: Res<Physics>,
 ) {
+    if deck.frames_3d.is_some() {
+        drive_3d(&mut deck, &phys, clock.dt_s);
+        return;
+    }
     let (Ok(main), Ok(floating)) = (kin.get(deck.frames.0), kin.get(deck.frames.1)) else {
         return;
     };
@@ -93,6 +107,61 @@ pub(super) fn deck_drive(
     deck.momentum_before = contents_momentum_x(deck);
 }
 
+/// [`deck_drive`] on the 3D frames: clamps and walls to the frames' predicted poses.
+fn drive_3d(deck: &mut DeckState, phys: &Physics, dt: f64) {
+    let Some(c) = &deck.frames_3d else {
+        return;
+    };
+    let pred = c.predict(phys, dt);
+    let o = c.o_m;
+    let world = &mut deck.world;
+    let chain = &mut deck.deck.chain;
+    let (rest_a, rest_b) = (chain.anchor_rest_m(End::A), chain.anchor_rest_m(End::B));
+    chain.set_anchor_pose(world, End::A, pred.pose(0, rest_a));
+    chain.set_anchor_pose(world, End::B, pred.pose(1, rest_b));
+    deck.deck
+        .set_walls_pose(world, pred.pose(0, deck.deck.origin_m));
+    for s in &deck.deck.chain.segments {
+        let b = &mut world.bodies[*s];
+        b.reset_forces(false);
+        b.reset_torques(false);
+    }
+    deck.deck.chain.pre_step(world);
+    let before = deck.contents_momenta(o);
+    if let Some(c) = deck.frames_3d.as_mut() {
+        c.before = before;
+    }
+}
+
+/// [`deck_sense`]'s measurement on the 3D frames: the wrenches from the contents'
+/// momenta and clamp B's reaction; returns the contents' x momentum.
+fn sense_3d(deck: &mut DeckState, dt: f64) -> f64 {
+    let Some(o) = deck.frames_3d.as_ref().map(|c| c.o_m) else {
+        return 0.0;
+    };
+    let after = deck.contents_momenta(o);
+    let world = &deck.world;
+    let chain = &deck.deck.chain;
+    let fa = chain.anchor_force_n(world, End::A);
+    let fb = chain.anchor_force_n(world, End::B);
+    let mb = chain.anchor_torque_n_m(world, End::B);
+    let pb = super::frames3d::na(world.bodies[chain.anchor_b].translation()) - o;
+    deck.clamp_force_x_n = (fa.x, fb.x);
+    if let Some(c) = deck.frames_3d.as_mut() {
+        c.wrenches = super::frames3d::FrameWrenches::from_momenta(
+            &c.before,
+            &after,
+            dt,
+            c.gravity_m_s2,
+            (super::frames3d::na(fb), pb, super::frames3d::na(mb)),
+        );
+        deck.force_main_n = c.wrenches.force_n[0].x;
+        deck.force_floating_n = c.wrenches.force_n[1].x;
+        c.before = after;
+    }
+    after.momentum.x
+}
+
 /// Measure the deck's forces on the frames after the step, and stop (the divergence
 /// watchdog) on a non-finite force or momentum, or a segment or particle that left the
 /// deck's world.
@@ -103,14 +172,21 @@ pub(super) fn deck_sense(
 ) {
     let deck = &mut *deck;
     let dt = clock.dt_s;
-    let after = contents_momentum_x(deck);
+    let (after, fa, fb) = if deck.frames_3d.is_some() {
+        let after = sense_3d(deck, dt);
+        (after, deck.clamp_force_x_n.0, deck.clamp_force_x_n.1)
+    } else {
+        let after = contents_momentum_x(deck);
+        let world = &mut deck.world;
+        let fa = deck.deck.chain.anchor_force_n(world, End::A).x;
+        let fb = deck.deck.chain.anchor_force_n(world, End::B).x;
+        deck.clamp_force_x_n = (fa, fb);
+        let content_force = (after - deck.momentum_before) / dt;
+        deck.force_floating_n = fb;
+        deck.force_main_n = -content_force - fb;
+        (after, fa, fb)
+    };
     let world = &mut deck.world;
-    let fa = deck.deck.chain.anchor_force_n(world, End::A).x;
-    let fb = deck.deck.chain.anchor_force_n(world, End::B).x;
-    deck.clamp_force_x_n = (fa, fb);
-    let content_force = (after - deck.momentum_before) / dt;
-    deck.force_floating_n = fb;
-    deck.force_main_n = -content_force - fb;
     let t_next = clock.time_s() + dt;
     if slot.error.is_some() {
         return;

@@ -59,6 +59,7 @@
 
 pub mod bench;
 mod coupling;
+pub mod frames3d;
 mod install;
 mod recording;
 mod run;

@@ -58,6 +58,9 @@ pub struct DeckState {
     /// The watchdog's bound on a body's distance from the deck's origin, m
     /// ([`crate::watchdog::particle_world_radius_m`]).
     pub(super) world_radius_m: f64,
+    /// On the 3D frames (`testbed.x_only: false`): the coupling in six degrees of
+    /// freedom (`None` on the x-only frames).
+    pub frames_3d: Option<super::frames3d::Frames3dCoupling>,
 }
 
 /// The deck's force on the frames as the testbed's panel-element channel: a marker
@@ -78,6 +81,25 @@ impl DeckState {
     /// world), kg·m/s.
     pub fn contents_momentum_x(&self) -> f64 {
         contents_momentum_x(self)
+    }
+
+    /// The contents' bodies: segments and the particles still in the world.
+    pub fn contents(&self) -> impl Iterator<Item = &rapier3d_f64::prelude::RigidBodyHandle> {
+        let alive = &self.alive;
+        self.deck.chain.segments.iter().chain(
+            self.deck
+                .bed
+                .bodies
+                .iter()
+                .zip(alive)
+                .filter(|(_, a)| **a)
+                .map(|(h, _)| h),
+        )
+    }
+
+    /// The contents' momenta about `o` (3D bookkeeping).
+    pub fn contents_momenta(&self, o: nalgebra::Vector3<f64>) -> super::frames3d::ContentsMomenta {
+        super::frames3d::ContentsMomenta::of(&self.world, self.contents(), o)
     }
 }
 

@@ -338,6 +338,55 @@ impl PanelChain {
         self.anchor_next_m[end as usize] = Some(rest + offset_m);
     }
 
+    /// Rest position of clamp `end`, m.
+    pub fn anchor_rest_m(&self, end: End) -> Vector {
+        match end {
+            End::A => self.origin_m,
+            End::B => {
+                self.origin_m + Vector::X * (self.config.mount_stretch * self.config.length_m)
+            }
+        }
+    }
+
+    /// Move clamp `end` to the pose `pose` (its rest orientation is the identity) at
+    /// the end of the next step: the 3D frames' clamps, which turn with their frame.
+    pub fn set_anchor_pose(&mut self, world: &mut PhysicsWorld, end: End, pose: Pose) {
+        let body = match end {
+            End::A => self.anchor_a,
+            End::B => self.anchor_b,
+        };
+        world.bodies[body].set_next_kinematic_position(pose);
+        self.anchor_next_m[end as usize] = Some(pose.translation);
+    }
+
+    /// The torque the panel exerts on clamp `end` over the last step, N·m (world
+    /// frame): the reactions of the end link's locked rotations and its bending motor.
+    /// With [`anchor_force_n`](Self::anchor_force_n) acting at the clamp's origin (the
+    /// joint's anchor on the clamp, where rapier applies the link's linear reactions to
+    /// both bodies), the whole wrench.
+    pub fn anchor_torque_n_m(&self, world: &PhysicsWorld, end: End) -> Vector {
+        let j = match end {
+            End::A => 0,
+            End::B => self.links.len() - 1,
+        };
+        let link = &self.links[j];
+        let Some(joint) = world.impulse_joints.get(link.joint) else {
+            return Vector::ZERO;
+        };
+        let ip = &world.integration_parameters;
+        let scale = ip.num_solver_iterations as f64 / ip.dt;
+        let local = Vector::new(
+            joint.impulses[3],
+            joint.impulses[4],
+            joint.impulses[5] + joint.data.motors[5].impulse,
+        ) * scale;
+        let world_impulse = world.bodies[link.bodies.0].rotation() * local;
+        match end {
+            End::A => world_impulse,
+            End::B => -world_impulse,
+        }
+    }
+
     /// Force the panel exerts on clamp `end` over the last step, N (world frame).
     pub fn anchor_force_n(&self, world: &PhysicsWorld, end: End) -> Vector {
         let j = match end {

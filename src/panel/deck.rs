@@ -178,6 +178,12 @@ impl PanelDeck {
         world.bodies[self.walls].set_next_kinematic_translation(self.origin_m + offset);
     }
 
+    /// Move the walls body to `pose` at the end of the next step (its rest pose is
+    /// `origin_m` unrotated): walls that turn with the 3D main frame.
+    pub fn set_walls_pose(&self, world: &mut PhysicsWorld, pose: Pose) {
+        world.bodies[self.walls].set_next_kinematic_position(pose);
+    }
+
     /// The physics hooks to pass to every step, when the bed's friction table needs
     /// them (never for the paper's values: the Max rule is exact there).
     pub fn hooks(&self) -> Option<PairwiseMaterials> {

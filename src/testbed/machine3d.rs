@@ -70,7 +70,8 @@ pub enum Body {
 }
 
 impl Body {
-    fn index(self) -> Option<usize> {
+    /// Index into the frames' states (`None` for the ground).
+    pub fn index(self) -> Option<usize> {
         match self {
             Body::Ground => None,
             Body::Main => Some(0),
@@ -244,6 +245,21 @@ pub struct Machine3d {
     pub equilibrium: [BodyState; 2],
     /// Newton iterations the equilibrium took.
     pub equilibrium_iterations: u32,
+    /// Constant forces on the frames' material points that enter the static
+    /// equilibrium only (a loaded deck's weight, [`Machine3d::with_point_loads`]); the
+    /// dynamic forces of whatever they stand for are applied by its own system.
+    pub point_loads: Vec<PointLoad>,
+}
+
+/// A constant force at a material point of a frame, in the static equilibrium.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointLoad {
+    /// The frame it acts on.
+    pub body: Body,
+    /// Its point in the unloaded geometry, m.
+    pub point_m: Vector3<f64>,
+    /// The force (machine axes), N.
+    pub force_n: Vector3<f64>,
 }
 
 /// The forces of one evaluation.
@@ -547,9 +563,56 @@ impl Machine3d {
             points,
             equilibrium,
             equilibrium_iterations: 0,
+            point_loads: Vec::new(),
         };
         machine.solve_equilibrium()?;
         Ok(machine)
+    }
+
+    /// This machine with its panel element removed (a panel chain replaces it) and
+    /// `loads` added to its static equilibrium, solved again (from the unloaded
+    /// geometry, so the result does not depend on the equilibrium it had).
+    pub fn with_point_loads(
+        mut self,
+        loads: Vec<PointLoad>,
+        without_panel_element: bool,
+    ) -> Result<Self, Machine3dError> {
+        if without_panel_element {
+            self.elements.retain(|e| e.kind != ElementKind::Panel);
+        }
+        self.point_loads = loads;
+        for (s, f) in self.equilibrium.iter_mut().zip(&self.frames) {
+            *s = BodyState {
+                com_m: f.com_m,
+                rotation: UnitQuaternion::identity(),
+                velocity_m_s: Vector3::zeros(),
+                angvel_rad_s: Vector3::zeros(),
+            };
+        }
+        for e in &mut self.elements {
+            if let Some(s) = e.shear.as_mut() {
+                s.static_deflection_m = 0.0;
+            }
+        }
+        self.solve_equilibrium()?;
+        Ok(self)
+    }
+
+    /// The point of `body` in the unloaded geometry whose material point is at `p_m`
+    /// in the state `states`.
+    pub fn unloaded_point(
+        &self,
+        states: &[BodyState; 2],
+        body: Body,
+        p_m: &Vector3<f64>,
+    ) -> Vector3<f64> {
+        match body.index() {
+            None => *p_m,
+            Some(i) => {
+                let s = &states[i];
+                self.frames[i].com_m + s.rotation.inverse() * (p_m - s.com_m)
+            }
+        }
     }
 
     /// Number of shear springs.
@@ -685,7 +748,14 @@ impl Machine3d {
             .into_iter()
             .map(|x| k_dyn * x)
             .collect();
-        let f = self.forces_with(states, 0.0, &rss, false);
+        let mut f = self.forces_with(states, 0.0, &rss, false);
+        for l in &self.point_loads {
+            if let Some(i) = l.body.index() {
+                let (p, _) = self.material_point(states, l.body, &l.point_m);
+                f.force_n[i] += l.force_n;
+                f.torque_n_m[i] += (p - states[i].com_m).cross(&l.force_n);
+            }
+        }
         let mut q = DVector::zeros(DOF);
         for i in 0..2 {
             let g = self.gravity_m_s2 * self.frames[i].mass_kg;

@@ -68,6 +68,8 @@ pub struct RecordingSlot {
 /// RSS per shear spring, and what the step's forces were (for the trace).
 #[derive(Resource, Debug)]
 pub struct Frames3dState {
+    /// The world file's name (for errors).
+    pub origin: String,
     /// The machine and its static equilibrium.
     pub machine: super::machine3d::Machine3d,
     /// Main and floating frame bodies.

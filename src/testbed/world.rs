@@ -101,6 +101,20 @@ fn spawn_body_3d(
     insert_frame(world, role, body, collider, size_m)
 }
 
+/// The support and panel elements' x forces at `m3`'s equilibrium, N.
+fn static_x_forces(m3: &super::machine3d::Machine3d) -> (f64, f64) {
+    let eq = m3.forces(&m3.equilibrium, 0.0, &vec![0.0; m3.shear_count()]);
+    let mut static_x = (0.0, 0.0);
+    for (e, on_b) in m3.elements.iter().zip(&eq.element_on_b_n) {
+        match e.kind {
+            super::machine3d::ElementKind::Support => static_x.0 -= on_b.x,
+            super::machine3d::ElementKind::Panel => static_x.1 -= on_b.x,
+            super::machine3d::ElementKind::Shear(_) => {}
+        }
+    }
+    static_x
+}
+
 /// Insert a frame's rapier body and collider into the world's physics and spawn its
 /// entity, at rest where the body was built.
 fn insert_frame(
@@ -172,15 +186,6 @@ impl Testbed {
         let machine_3d = if config.x_only {
             None
         } else {
-            if scenario.panel_chain.is_some() {
-                return Err(TestbedError::invalid(
-                    &origin,
-                    "testbed.x_only",
-                    0.0,
-                    "the loaded machine (panel_chain) runs on the x-only frames only; set \
-                     testbed.x_only=true or remove the panel_chain",
-                ));
-            }
             Some(
                 super::machine3d::Machine3d::new(scenario).map_err(|e| TestbedError::Invalid {
                     file: origin.clone(),
@@ -232,18 +237,11 @@ impl Testbed {
             let springs = (0..m3.shear_count())
                 .map(|_| ShearSpring::new(&params, dt, scenario.period_s()))
                 .collect::<Result<Vec<_>, _>>()?;
-            let eq = m3.forces(&m3.equilibrium, 0.0, &vec![0.0; m3.shear_count()]);
-            let mut static_x = (0.0, 0.0);
-            for (e, on_b) in m3.elements.iter().zip(&eq.element_on_b_n) {
-                match e.kind {
-                    super::machine3d::ElementKind::Support => static_x.0 -= on_b.x,
-                    super::machine3d::ElementKind::Panel => static_x.1 -= on_b.x,
-                    super::machine3d::ElementKind::Shear(_) => {}
-                }
-            }
+            let static_x = static_x_forces(&m3);
             world.resource_mut::<Physics>().0.gravity =
                 Vector::new(m3.gravity_m_s2.x, m3.gravity_m_s2.y, m3.gravity_m_s2.z);
             world.insert_resource(super::resources::Frames3dState {
+                origin: origin.clone(),
                 machine: m3,
                 handles,
                 springs,
@@ -381,6 +379,73 @@ impl Testbed {
             );
         }
         schedule
+    }
+
+    /// With the 3D frames, before the first step: replace the machine by the one `f`
+    /// makes of it (a loaded deck's: its weight in the static equilibrium, the panel
+    /// element removed) and put both frames at rest at its equilibrium.
+    pub fn remake_machine_3d(
+        &mut self,
+        f: impl FnOnce(
+            super::machine3d::Machine3d,
+        ) -> Result<super::machine3d::Machine3d, super::machine3d::Machine3dError>,
+    ) -> Result<(), TestbedError> {
+        let origin = self
+            .world
+            .resource::<super::resources::Frames3dState>()
+            .origin
+            .clone();
+        let mut st = self
+            .world
+            .remove_resource::<super::resources::Frames3dState>()
+            .expect("the 3D frames");
+        let m3 = f(st.machine).map_err(|e| TestbedError::Invalid {
+            file: origin,
+            field: e.field,
+            value: e.value,
+            reason: e.reason,
+        })?;
+        st.static_x_n = static_x_forces(&m3);
+        let mut moved = Vec::new();
+        {
+            let phys = &mut self.world.resource_mut::<Physics>().0;
+            for (i, h) in st.handles.iter().enumerate() {
+                let fr = &m3.frames[i];
+                let eq = &m3.equilibrium[i];
+                let local_com = fr.com_m - fr.box_centre_m;
+                let o = eq.com_m - eq.rotation * local_com;
+                let q = eq.rotation.quaternion();
+                let rb = &mut phys.bodies[*h];
+                rb.set_position(
+                    rapier3d_f64::prelude::Pose::from_parts(
+                        Vector::new(o.x, o.y, o.z),
+                        rapier3d_f64::prelude::Rotation::from_xyzw(q.i, q.j, q.k, q.w),
+                    ),
+                    true,
+                );
+                rb.set_linvel(Vector::ZERO, true);
+                rb.set_angvel(Vector::ZERO, true);
+                moved.push((*h, rb.translation(), *rb.rotation()));
+            }
+        }
+        let mut q = self
+            .world
+            .query::<(&BodyLink, &mut Kinematics, &mut Measured)>();
+        for (link, mut k, mut m) in q.iter_mut(&mut self.world) {
+            if let Some((_, p, r)) = moved.iter().find(|(h, _, _)| *h == link.0) {
+                *k = Kinematics {
+                    rest_m: *p,
+                    x_m: 0.0,
+                    v_m_s: 0.0,
+                    position_m: *p,
+                    rotation: *r,
+                };
+                m.0 = *k;
+            }
+        }
+        st.machine = m3;
+        self.world.insert_resource(st);
+        Ok(())
     }
 
     /// The rapier time step, s.
