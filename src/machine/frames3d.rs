@@ -24,12 +24,12 @@ use rapier3d_f64::prelude::{PhysicsWorld, Pose, RigidBodyHandle, Rotation, Vecto
 use crate::testbed::machine3d::BodyState;
 
 /// A nalgebra vector from rapier's.
-pub(crate) fn na(v: Vector) -> Vector3<f64> {
+pub fn na(v: Vector) -> Vector3<f64> {
     Vector3::new(v.x, v.y, v.z)
 }
 
 /// Rapier's vector from nalgebra's.
-pub(crate) fn gl(v: Vector3<f64>) -> Vector {
+pub fn gl(v: Vector3<f64>) -> Vector {
     Vector::new(v.x, v.y, v.z)
 }
 

@@ -42,6 +42,7 @@ mod lumped_linear;
 mod lumped_motion_class;
 mod lumped_newmark_order;
 mod machine_3d_cli;
+mod machine_3d_loaded;
 mod machine_cli;
 mod machine_coupling;
 mod material_csv;
