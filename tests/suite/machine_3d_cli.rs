@@ -3,8 +3,10 @@
 //! frequency and a warning for exactly the modes within ±15 % of it, and writes the
 //! mode-shape PNG; `flipflow run --json` reports each traced point's amplitude and phase
 //! in three directions and records the `/frames_3d` topic beside `/trace`, `/tf` and
-//! `/scene`; a bad `testbed.frames_3d` value or a loaded machine on the 3D frames is
-//! refused with one line naming the file and the field, and nothing is written.
+//! `/scene`; the loaded machine on the 3D frames (`worlds/machine_3d_loaded.ron`) runs,
+//! reports its points and records the deck's topics beside them; a bad
+//! `testbed.frames_3d` value or a deck of panels on the 3D frames is refused with one
+//! line naming the file and the field, and nothing is written.
 
 use crate::common;
 
@@ -138,15 +140,62 @@ fn bad_3d_input_is_refused_naming_the_field() {
         );
         assert!(!out.exists());
     }
-    let loaded = Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/loaded_800.ron");
+    // The deck of panels still runs on the x-only frames only.
+    let screen = Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/screen_deck.ron");
+    let dir_out = dir.join("never_dir");
     let o = flipflow(
-        &["run", "--set", "testbed.x_only=false", "--out"],
-        &[&out, &loaded],
+        &["screen", "--set", "testbed.x_only=false", "--out"],
+        &[&dir_out, &screen],
     );
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
         !o.status.success() && err.contains("testbed.x_only"),
         "{err}"
     );
-    assert!(!out.exists());
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(!dir_out.exists());
+}
+
+#[test]
+fn the_loaded_3d_machine_runs_reports_points_and_records_the_deck() {
+    let dir = common::scratch("machine3d", "loaded");
+    let out = dir.join("loaded3d.mcap");
+    let w = Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/machine_3d_loaded.ron");
+    let o = flipflow(
+        &["run", "--duration", "0.4", "--json", "--out"],
+        &[&out, &w],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["completed"], true);
+    let pts = v["points"].as_array().unwrap();
+    assert_eq!(pts.len(), 9, "three points × three directions");
+    let amp = |n: &str, d: &str| {
+        pts.iter()
+            .find(|p| p["point"] == n && p["direction"] == d)
+            .unwrap_or_else(|| panic!("{n} {d} missing"))["amplitude_m"]
+            .as_f64()
+            .unwrap()
+    };
+    for name in ["feed_end", "discharge_end", "exciter"] {
+        // The 45° exciter moves every point along and normal to the deck by a
+        // fraction of a millimetre or more.
+        for dir in ["x", "y"] {
+            let a = amp(name, dir);
+            assert!(a.is_finite() && a > 1e-4, "{name} {dir}: {a}");
+        }
+    }
+    assert_eq!(v["particles_lost"], 0);
+    assert_eq!(v["particles_on_deck"], 200);
+    let topics = mcap_topics(&out);
+    for t in [
+        "/trace",
+        "/frames_3d",
+        "/deck",
+        "/screening",
+        "/deck_scene",
+        "/tf",
+    ] {
+        assert!(topics.iter().any(|x| x == t), "{t} missing from {topics:?}");
+    }
 }
