@@ -33,7 +33,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     // Without --full, the steady DEM tray at 800 and 3 200 particles runs only when
     // asked for (`--only dem-steady`, f64 and f32 worlds, ~4 CPU-minutes); --full adds 12 800.
     // Likewise the default screen deck at steady state (`--only screen`, ~3 wall-minutes:
-    // 7 s simulated to reach it).
+    // 7 s simulated to reach it), and the loaded machine at 800 particles on the x-only
+    // and the 3D frames (`--only machine-3d`, ~20 wall-seconds).
     let groups: Vec<Group> = match args.only.as_deref() {
         Some("dem-steady") if !args.full => vec![("dem-steady", || {
             Ok(crate::dem::bench::steady_figures(
@@ -42,6 +43,9 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         })],
         Some("screen") if !args.full => {
             vec![("screen", crate::screen_deck::bench::bench_figures)]
+        }
+        Some("machine-3d") if !args.full => {
+            vec![("machine-3d", crate::machine::bench::frames_3d_figures)]
         }
         _ => groups,
     };

@@ -165,9 +165,80 @@ pub fn machine_and_tray(count: usize, dt_s: f64, rounds: u32) -> anyhow::Result<
     Ok((machine_speed, tray_speed))
 }
 
+/// Simulated s per wall s of the loaded machine with `count` particles at `dt_s` on
+/// the x-only frames and on the 3D frames (`testbed.x_only: false`, the default
+/// geometry), stepped in alternating excitation periods, `rounds` of each (as
+/// [`machine_and_tray`]), and the thread-CPU time per particle-step of each, µs.
+pub fn x_only_and_3d(count: usize, dt_s: f64, rounds: u32) -> anyhow::Result<[(f64, f64); 2]> {
+    let x_only = bench_scenario(count, dt_s);
+    let mut free = x_only.clone();
+    free.testbed.x_only = false;
+    let mut worlds = Vec::new();
+    for s in [&x_only, &free] {
+        let mut tb = Testbed::new(s)?;
+        super::install(&mut tb, s)?;
+        for _ in 0..(SETTLE_S / dt_s).round() as u64 {
+            tb.step()?;
+        }
+        worlds.push(tb);
+    }
+    let steps = (std::f64::consts::TAU / OMEGA_RAD_S / dt_s).round() as u64;
+    let mut wall = [0.0; 2];
+    let mut cpu = [0.0; 2];
+    for round in 0..rounds.max(1) {
+        // Alternate which goes first (the first of a pair measured ~5 % slower).
+        let order = if round % 2 == 0 { [0, 1] } else { [1, 0] };
+        for i in order {
+            let (start, c) = (Instant::now(), thread_cpu_s());
+            for _ in 0..steps {
+                worlds[i].step()?;
+            }
+            wall[i] += start.elapsed().as_secs_f64();
+            cpu[i] += thread_cpu_s() - c;
+        }
+    }
+    let n = (rounds.max(1) as u64 * steps) as f64;
+    Ok([0, 1].map(|i| (n * dt_s / wall[i], cpu[i] / n / count as f64 * 1e6)))
+}
+
+/// The loaded machine on the x-only and on the 3D frames (`flipflow bench --only
+/// machine-3d`, and with `--full`).
+pub fn frames_3d_figures() -> anyhow::Result<Vec<Figure>> {
+    let n = crate::dem::PAPER_PARTICLE_COUNT;
+    let [(sx, cx), (s3, c3)] = x_only_and_3d(n, DT_S, 4)?;
+    let tag = format!("loaded machine, {n} particles, dt {DT_S:.0e} s");
+    Ok(vec![
+        Figure::new(
+            format!("{tag}, x-only frames: simulated s per wall s"),
+            sx,
+            "s/s",
+            format!("alternating periods with the 3D frames; {cx:.2} µs CPU per particle-step"),
+        ),
+        Figure::new(
+            format!("{tag}, 3D frames: simulated s per wall s"),
+            s3,
+            "s/s",
+            format!("alternating periods with the x-only frames; {c3:.2} µs CPU per particle-step"),
+        ),
+        Figure::new(
+            format!("{tag}, 3D frames: CPU per particle-step"),
+            c3,
+            "µs",
+            format!("x-only frames {cx:.2} µs"),
+        ),
+        Figure::new(
+            format!("{tag}: 3D over x-only speed"),
+            s3 / sx,
+            "×",
+            "≈ 1: the deck's world dominates a step; the 3D coupling adds the contents' \
+             angular momentum and the frames' six degrees of freedom",
+        ),
+    ])
+}
+
 /// Figures for `flipflow bench`.
 pub fn bench_figures() -> anyhow::Result<Vec<Figure>> {
-    let mut out = Vec::new();
+    let mut out = frames_3d_figures()?;
     let runs = COUNTS
         .iter()
         .map(|&n| (n, DT_S))
