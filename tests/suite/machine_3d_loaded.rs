@@ -11,8 +11,10 @@
 //! - the clamps and walls follow the frames' full poses: each clamp ends every step at
 //!   its frame's material point (translation normal to the deck and rotation included),
 //!   which moves normal to the deck by a large fraction of its motion along it;
-//! - in the symmetric limit (floating frame's centre of mass on the excitation line,
-//!   β = 0, level deck) x1 and x2 equal the x-only loaded machine's.
+//! - in the symmetric limit (both centres of mass on the clamps' line, β = 0, level
+//!   deck) x1 and x2 equal the x-only loaded machine's within 0.5 % (the panel's
+//!   pretension, held in the 3D equilibrium, is the difference) and the rotations stay
+//!   below 5 % of x1.
 
 use flipflow::analysis::{SteadySettings, steady_state};
 use flipflow::engine::RunOptions;
@@ -313,6 +315,13 @@ fn symmetric_loaded_3d_machine_reduces_to_the_x_only_one() {
         .unwrap();
     let sa = steady_state(&SteadySettings::of(&x_only), &a.trace).unwrap();
     let sb = steady_state(&SteadySettings::of(&free), &b.trace).unwrap();
+    // What differs is the panel's pretension (10 × 300 N between clamp A and clamp
+    // B): the 3D machine holds it in its static equilibrium, so its shear springs' RSS
+    // sees only the dynamic deflection about it (the static one is carried by k_s0),
+    // while on the x-only frames it shifts the working point of the nonlinear RSS.
+    // Measured: here x1 +0.29 %, x2 +0.17 %; with a bare panel +0.50 % and +0.23 %,
+    // and with the pretension left out of the equilibrium (a transient instead) 1e-4
+    // and 2e-5; with one panel instead of ten 0.06 % and 0.04 %.
     for (name, x, y) in [
         ("x1", sa.x1.steady_mean, sb.x1.steady_mean),
         ("x2", sa.x2.steady_mean, sb.x2.steady_mean),
