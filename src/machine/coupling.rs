@@ -114,19 +114,12 @@ fn drive_3d(deck: &mut DeckState, phys: &Physics, dt: f64) {
     };
     let pred = c.predict(phys, dt);
     let o = c.o_m;
-    let world = &mut deck.world;
-    let chain = &mut deck.deck.chain;
-    let (rest_a, rest_b) = (chain.anchor_rest_m(End::A), chain.anchor_rest_m(End::B));
-    chain.set_anchor_pose(world, End::A, pred.pose(0, rest_a));
-    chain.set_anchor_pose(world, End::B, pred.pose(1, rest_b));
-    deck.deck
-        .set_walls_pose(world, pred.pose(0, deck.deck.origin_m));
-    for s in &deck.deck.chain.segments {
-        let b = &mut world.bodies[*s];
-        b.reset_forces(false);
-        b.reset_torques(false);
-    }
-    deck.deck.chain.pre_step(world);
+    super::frames3d::drive_chains(
+        &mut deck.world,
+        std::slice::from_mut(&mut deck.deck.chain),
+        (deck.deck.walls, deck.deck.origin_m),
+        &pred,
+    );
     let before = deck.contents_momenta(o);
     if let Some(c) = deck.frames_3d.as_mut() {
         c.before = before;
@@ -144,8 +137,7 @@ fn sense_3d(deck: &mut DeckState, dt: f64) -> f64 {
     let chain = &deck.deck.chain;
     let fa = chain.anchor_force_n(world, End::A);
     let fb = chain.anchor_force_n(world, End::B);
-    let mb = chain.anchor_torque_n_m(world, End::B);
-    let pb = super::frames3d::na(world.bodies[chain.anchor_b].translation()) - o;
+    let on_floating = super::frames3d::clamps_b_wrench(world, std::slice::from_ref(chain), o);
     deck.clamp_force_x_n = (fa.x, fb.x);
     if let Some(c) = deck.frames_3d.as_mut() {
         c.wrenches = super::frames3d::FrameWrenches::from_momenta(
@@ -153,11 +145,10 @@ fn sense_3d(deck: &mut DeckState, dt: f64) -> f64 {
             &after,
             dt,
             c.gravity_m_s2,
-            (super::frames3d::na(fb), pb, super::frames3d::na(mb)),
+            on_floating,
         );
         deck.force_main_n = c.wrenches.force_n[0].x;
         deck.force_floating_n = c.wrenches.force_n[1].x;
-        c.before = after;
     }
     after.momentum.x
 }

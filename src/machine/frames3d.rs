@@ -21,6 +21,7 @@
 use nalgebra::{UnitQuaternion, Vector3};
 use rapier3d_f64::prelude::{PhysicsWorld, Pose, RigidBodyHandle, Rotation, Vector};
 
+use crate::panel::{End, PanelChain};
 use crate::testbed::machine3d::BodyState;
 
 /// A nalgebra vector from rapier's.
@@ -117,20 +118,19 @@ pub struct FrameWrenches {
 
 impl FrameWrenches {
     /// The wrenches from the contents' momenta `before` and `after` a step of `dt_s`
-    /// under gravity `g`, and clamp B's reaction on the floating frame: force `f_b` at
-    /// `p_b` (relative to O) and torque `m_b`.
+    /// under gravity `g`, and the clamps B's reaction on the floating frame: force
+    /// `f_b` and torque `t_b` about O ([`clamps_b_wrench`]).
     pub fn from_momenta(
         before: &ContentsMomenta,
         after: &ContentsMomenta,
         dt_s: f64,
         g: Vector3<f64>,
-        (f_b, p_b, m_b): (Vector3<f64>, Vector3<f64>, Vector3<f64>),
+        (f_b, t_b): (Vector3<f64>, Vector3<f64>),
     ) -> Self {
         let on_contents = (after.momentum - before.momentum) / dt_s - g * after.mass_kg;
         let mean_moment = (before.first_moment + after.first_moment) * 0.5;
         let torque_on_contents =
             (after.angular_momentum - before.angular_momentum) / dt_s - mean_moment.cross(&g);
-        let t_b = p_b.cross(&f_b) + m_b;
         Self {
             force_n: [-on_contents - f_b, f_b],
             torque_about_o_n_m: [-torque_on_contents - t_b, t_b],
@@ -161,6 +161,132 @@ impl FrameWrenches {
             }
         }
     }
+}
+
+/// The panels' pull on their clamps B over the last step (on the floating frame): the
+/// total force and its torque about `o` (each clamp's joint reaction at its origin,
+/// and the end link's torque).
+pub fn clamps_b_wrench(
+    world: &PhysicsWorld,
+    chains: &[PanelChain],
+    o: Vector3<f64>,
+) -> (Vector3<f64>, Vector3<f64>) {
+    chains
+        .iter()
+        .fold((Vector3::zeros(), Vector3::zeros()), |(f, t), c| {
+            let fb = na(c.anchor_force_n(world, End::B));
+            let mb = na(c.anchor_torque_n_m(world, End::B));
+            let pb = na(world.bodies[c.anchor_b].translation()) - o;
+            (f + fb, t + pb.cross(&fb) + mb)
+        })
+}
+
+/// Drive the clamps of `chains` (A with the main frame, B with the floating frame) and
+/// the walls body `walls` (with the main frame, resting unrotated at `walls_rest_m`) to
+/// the frames' poses `pred` at the end of the step, then advance the panels' tension
+/// laws: the 3D frames' counterpart of the x-only drive.
+pub(crate) fn drive_chains(
+    world: &mut PhysicsWorld,
+    chains: &mut [PanelChain],
+    (walls, walls_rest_m): (RigidBodyHandle, Vector),
+    pred: &Predicted,
+) {
+    for chain in chains.iter_mut() {
+        let (rest_a, rest_b) = (chain.anchor_rest_m(End::A), chain.anchor_rest_m(End::B));
+        chain.set_anchor_pose(world, End::A, pred.pose(0, rest_a));
+        chain.set_anchor_pose(world, End::B, pred.pose(1, rest_b));
+        for s in &chain.segments {
+            let b = &mut world.bodies[*s];
+            b.reset_forces(false);
+            b.reset_torques(false);
+        }
+        chain.pre_step(world);
+    }
+    world.bodies[walls].set_next_kinematic_position(pred.pose(0, walls_rest_m));
+}
+
+/// Couple a deck of `chains` (and `bed_mass_kg` of particles on them) to the 3D frames
+/// of `tb`, × `copies`: put the deck's static loads into the machine's equilibrium,
+/// remove the machine's lumped panel element (the chains replace it), start the frames
+/// at rest at the new equilibrium, and return the coupling (O at `o`, gravity `g` in
+/// the deck's world).
+///
+/// The loads: each panel's and the bed's weight m·g (g in the deck's axes) shared
+/// equally between the clamps A (main frame) and the clamps B (floating frame) — the
+/// bed lies on the panels, which hang between their clamps — and each panel's
+/// pretension T pulling its clamp A towards +x and its clamp B towards −x. The walls
+/// carry what the particles press on them; on an inclined deck the bed gathers
+/// downhill and the clamps B carry more than half (measured about two thirds normal to
+/// a 15° deck, docs/machine_3d.md), which the equal share leaves as a small settling
+/// offset. Particles spawned above a panel (or fed) reach it after a fall, so the real
+/// force on the frames reaches these loads once the bed has landed.
+pub fn couple(
+    tb: &mut crate::testbed::Testbed,
+    chains: &[PanelChain],
+    bed_mass_kg: f64,
+    o: Vector,
+    g: Vector3<f64>,
+    copies: f64,
+) -> Result<Frames3dCoupling, crate::testbed::TestbedError> {
+    use crate::testbed::machine3d::{Body, PointLoad};
+    let panels: f64 = chains.iter().map(|c| c.mass_kg).sum();
+    let share = |c: &PanelChain| {
+        // This panel's weight and its part of the bed's (by mass), halved.
+        let m = c.mass_kg + bed_mass_kg * c.mass_kg / panels;
+        g * (0.5 * m * copies)
+    };
+    let mut loads = Vec::new();
+    for c in chains {
+        let last = c.links.len() - 1;
+        let (ta, tb_) = (c.links[0].law.tension_n(), c.links[last].law.tension_n());
+        let x = Vector3::x();
+        loads.push((
+            Body::Main,
+            na(c.anchor_rest_m(End::A)),
+            share(c) + x * (ta * copies),
+        ));
+        loads.push((
+            Body::Floating,
+            na(c.anchor_rest_m(End::B)),
+            share(c) - x * (tb_ * copies),
+        ));
+    }
+    let mut equilibrium = None;
+    tb.remake_machine_3d(|m3| {
+        let eq = m3.equilibrium;
+        let points = loads
+            .iter()
+            .map(|(b, p, f)| PointLoad {
+                body: *b,
+                point_m: m3.unloaded_point(&eq, *b, p),
+                force_n: *f,
+            })
+            .collect();
+        let m3 = m3.with_point_loads(points, true)?;
+        equilibrium = Some(m3.equilibrium);
+        Ok(m3)
+    })?;
+    let handles = tb
+        .world()
+        .resource::<crate::testbed::resources::Frames3dState>()
+        .handles;
+    let o = na(o);
+    // The wrenches of the first step: the static loads (they hold the equilibrium).
+    let mut wrenches = FrameWrenches::default();
+    for (b, p, f) in &loads {
+        let i = b.index().expect("a frame");
+        wrenches.force_n[i] += f / copies;
+        wrenches.torque_about_o_n_m[i] += (p - o).cross(&(f / copies));
+    }
+    Ok(Frames3dCoupling {
+        handles,
+        equilibrium: equilibrium.expect("made above"),
+        o_m: o,
+        gravity_m_s2: g,
+        before: ContentsMomenta::default(),
+        static_floating_x_n: wrenches.force_n[1].x * copies,
+        wrenches,
+    })
 }
 
 /// A deck's coupling to the 3D frames: where they rest, the fixed point O, gravity in

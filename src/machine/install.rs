@@ -8,7 +8,6 @@ use rapier3d_f64::prelude::{PhysicsWorld, Vector};
 use super::state::{DECK_CHANNELS, DeckElement, DeckState};
 use super::{coupling, recording, screening};
 use crate::dem::{DEFAULT_MAX_SPEED_M_S, ScreeningCounter};
-use crate::panel::End;
 use crate::panel::deck::PanelDeck;
 use crate::scenario::Scenario;
 use crate::testbed::components::{ElementForce, FrameRole, KelvinVoigt, Kinematics, PanelElement};
@@ -141,13 +140,20 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
     let n = deck.bed.len();
     let copies = config.panel_chain_copies as f64;
     let frames_3d = match gravity_3d {
-        Some(g) => Some(load_frames_3d(tb, &deck, g, copies)?),
+        Some(g) => Some(super::frames3d::couple(
+            tb,
+            std::slice::from_ref(&deck.chain),
+            deck.particle_mass_kg,
+            deck.origin_m,
+            g,
+            copies,
+        )?),
         None => None,
     };
     let every = tb.config().decimation(SCREENING_RATE_HZ, dt);
     let world = tb.world_mut();
     // The chain replaces the lumped panel element.
-    // (On the 3D frames the machine's own panel element went in `load_frames_3d`.)
+    // (On the 3D frames the machine's own panel element went in `frames3d::couple`.)
     let kv: Vec<Entity> = world
         .query_filtered::<Entity, (With<PanelElement>, With<KelvinVoigt>)>()
         .iter(world)
@@ -197,77 +203,6 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
     );
     schedule.add_systems(recording::deck_record.in_set(StepSet::RecordAttached));
     Ok(())
-}
-
-/// On the 3D frames: put the deck's static loads (× `copies`) into the machine's
-/// static equilibrium, remove the machine's panel element (the chain replaces it),
-/// start the frames at the new equilibrium, and make the deck's coupling.
-///
-/// The loads: the panel's and the bed's weight m·g (g in the deck's axes) shared
-/// equally between clamp A on the main frame and clamp B on the floating frame — the
-/// bed lies on the panel, which hangs between its clamps — and the panel's pretension
-/// T pulling clamp A towards +x and clamp B towards −x. The walls carry only what the
-/// particles press on them, nothing at rest on a level bed; on an inclined deck the
-/// bed's downhill weight is held by the panel's friction and the lower end wall, both
-/// in the clamps' share here. The particles are spawned above the panel, so the real
-/// force on the frames reaches these loads once the bed has landed (about 0.1 s).
-fn load_frames_3d(
-    tb: &mut Testbed,
-    deck: &PanelDeck,
-    g: nalgebra::Vector3<f64>,
-    copies: f64,
-) -> Result<super::frames3d::Frames3dCoupling, TestbedError> {
-    use super::frames3d::na;
-    use crate::testbed::machine3d::{Body, PointLoad};
-    let chain = &deck.chain;
-    let half_weight = g * (0.5 * deck.mass_kg() * copies);
-    let tension_a = chain.links[0].law.tension_n();
-    let tension_b = chain.links[chain.links.len() - 1].law.tension_n();
-    let (rest_a, rest_b) = (
-        na(chain.anchor_rest_m(End::A)),
-        na(chain.anchor_rest_m(End::B)),
-    );
-    let on_a = half_weight + nalgebra::Vector3::x() * (tension_a * copies);
-    let on_b = half_weight - nalgebra::Vector3::x() * (tension_b * copies);
-    let mut equilibrium = None;
-    tb.remake_machine_3d(|m3| {
-        let eq = m3.equilibrium;
-        let loads = vec![
-            PointLoad {
-                body: Body::Main,
-                point_m: m3.unloaded_point(&eq, Body::Main, &rest_a),
-                force_n: on_a,
-            },
-            PointLoad {
-                body: Body::Floating,
-                point_m: m3.unloaded_point(&eq, Body::Floating, &rest_b),
-                force_n: on_b,
-            },
-        ];
-        let m3 = m3.with_point_loads(loads, true)?;
-        equilibrium = Some(m3.equilibrium);
-        Ok(m3)
-    })?;
-    let equilibrium = equilibrium.expect("made above");
-    let handles = tb.world().resource::<Frames3dState>().handles;
-    let o = na(deck.origin_m);
-    // The wrenches of the first step: the static loads (they hold the equilibrium).
-    let wrenches = super::frames3d::FrameWrenches {
-        force_n: [on_a / copies, on_b / copies],
-        torque_about_o_n_m: [
-            (rest_a - o).cross(&(on_a / copies)),
-            (rest_b - o).cross(&(on_b / copies)),
-        ],
-    };
-    Ok(super::frames3d::Frames3dCoupling {
-        handles,
-        equilibrium,
-        o_m: o,
-        gravity_m_s2: g,
-        before: Default::default(),
-        wrenches,
-        static_floating_x_n: on_b.x,
-    })
 }
 
 #[cfg(test)]
