@@ -136,12 +136,23 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
     let invalid = |field: &str, value: f64, reason: &str| {
         TestbedError::invalid(&origin_name, field, value, reason)
     };
-    if !tb.config().x_only {
+    // On the 3D frames the deck's world has the machine's axes and gravity: its
+    // inclination is the machine's.
+    let gravity_3d = tb
+        .world()
+        .get_resource::<crate::testbed::resources::Frames3dState>()
+        .map(|f3| f3.machine.gravity_m_s2);
+    let alpha_3d = tb.config().frames_3d.deck_inclination_deg;
+    if gravity_3d.is_some() && (screen.inclination_deg - alpha_3d).abs() > 1e-9 {
         return Err(invalid(
-            "testbed.x_only",
-            0.0,
-            "the screen deck runs on the x-only frames (the deck's inclination is \
-             screen.inclination_deg); set testbed.x_only=true",
+            "screen.inclination_deg",
+            screen.inclination_deg,
+            &format!(
+                "on the 3D frames the deck is inclined by testbed.frames_3d.deck_inclination_deg \
+                 = {alpha_3d}; set testbed.frames_3d.deck_inclination_deg={} (or \
+                 screen.inclination_deg={alpha_3d})",
+                screen.inclination_deg
+            ),
         ));
     }
     let dt = tb.dt_s();
@@ -191,7 +202,10 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
     let g = crate::constants::GRAVITY_M_S2;
     let alpha = geometry.inclination_rad;
     let mut world = PhysicsWorld {
-        gravity: Vector::new(g * alpha.sin(), -g * alpha.cos(), 0.0),
+        gravity: gravity_3d.map_or(
+            Vector::new(g * alpha.sin(), -g * alpha.cos(), 0.0),
+            crate::machine::frames3d::gl,
+        ),
         integration_parameters: crate::dem::particle_integration_parameters(
             dt,
             r_min,
@@ -250,6 +264,14 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
         .map(|(a, b)| (a.as_str(), b.as_str()))
         .collect();
     let every = config.decimation(SAMPLE_RATE_HZ, dt);
+    let copies = config.panel_chain_copies as f64;
+    // The deck starts empty (the feed fills it): its static loads are the panels'.
+    let frames_3d = match gravity_3d {
+        Some(g3) => Some(crate::machine::frames3d::couple(
+            tb, &chains, 0.0, origin, g3, copies,
+        )?),
+        None => None,
+    };
     let world_ecs = tb.world_mut();
     let kv: Vec<Entity> = world_ecs
         .query_filtered::<Entity, (With<PanelElement>, With<KelvinVoigt>)>()
@@ -285,8 +307,9 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
         live: Vec::new(),
         lost: 0,
         frames: (main, floating),
-        copies: config.panel_chain_copies as f64,
+        copies,
         gravity_x_m_s2: g * alpha.sin(),
+        frames_3d,
         momentum_before: 0.0,
         last_step: Default::default(),
         force_main_n: 0.0,

@@ -28,7 +28,12 @@ pub(super) fn entities(deck: &ScreenDeckState, t_s: f64) -> Vec<SceneEntity> {
     let stamp = Some(foxglove_timestamp(sim_time_ns(t_s).unwrap_or(0)));
     let o = deck.geometry.origins_m[0];
     let origin = Vector::new(o[0], o[1], o[2]);
-    let tilt = Rotation::from_rotation_z(-deck.geometry.inclination_rad);
+    // On the 3D frames the recording's display transform already inclines the deck.
+    let tilt = if deck.frames_3d.is_some() {
+        Rotation::IDENTITY
+    } else {
+        Rotation::from_rotation_z(-deck.geometry.inclination_rad)
+    };
     let pose = |p: Vector, q: Rotation| {
         let q = tilt * q;
         Some(Pose {

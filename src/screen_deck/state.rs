@@ -95,6 +95,9 @@ pub struct ScreenDeckState {
         crate::testbed::recording::SceneChannel,
     )>,
     pub(super) world_radius_m: f64,
+    /// On the 3D frames (`testbed.x_only: false`): the coupling in six degrees of
+    /// freedom (`crate::machine::frames3d`, the loaded machine's).
+    pub frames_3d: Option<crate::machine::frames3d::Frames3dCoupling>,
 }
 
 impl ScreenDeckState {
@@ -125,6 +128,22 @@ impl ScreenDeckState {
             m += body.mass();
         }
         (p, m)
+    }
+
+    /// The contents' bodies: every panel segment and every particle in the world.
+    pub fn content_bodies(&self) -> impl Iterator<Item = &RigidBodyHandle> {
+        self.chains
+            .iter()
+            .flat_map(|c| c.segments.iter())
+            .chain(self.live.iter().filter_map(|&i| self.bodies[i].as_ref()))
+    }
+
+    /// The contents' momenta about `o` (3D bookkeeping).
+    pub fn contents_momenta(
+        &self,
+        o: nalgebra::Vector3<f64>,
+    ) -> crate::machine::frames3d::ContentsMomenta {
+        crate::machine::frames3d::ContentsMomenta::of(&self.world, self.content_bodies(), o)
     }
 
     /// Mass of the deck's contents (segments and particles in the world), kg.

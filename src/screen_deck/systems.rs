@@ -28,7 +28,14 @@ pub(super) fn frame_forces(
     mut phys: ResMut<Physics>,
     links: Query<&BodyLink>,
     mut element: Query<&mut ElementForce, With<ScreenElement>>,
+    frames_3d: Option<ResMut<crate::testbed::resources::Frames3dState>>,
 ) {
+    if let (Some(c), Some(mut f3)) = (&deck.frames_3d, frames_3d) {
+        let w = &c.wrenches;
+        w.apply(&mut phys.0, &c.handles, deck.copies, c.o_m);
+        f3.forces[4] = -deck.copies * w.force_n[1].x + c.static_floating_x_n;
+        return;
+    }
     crate::machine::push_frames_x(
         &mut phys,
         &links,
@@ -100,7 +107,33 @@ pub(super) fn drive(
     clock: Res<StepClock>,
     mut deck: ResMut<ScreenDeckState>,
     kin: Query<&Kinematics>,
+    phys: Res<Physics>,
 ) {
+    if let Some(c) = &deck.frames_3d {
+        let pred = c.predict(&phys, clock.dt_s);
+        let o = c.o_m;
+        let deck = &mut *deck;
+        let origin = deck.geometry.origins_m[0];
+        let origin = Vector::new(origin[0], origin[1], origin[2]);
+        // The products' classification takes x relative to the main frame.
+        deck.offset_main_m = pred.pose(0, origin).translation.x - origin.x;
+        crate::machine::frames3d::drive_chains(
+            &mut deck.world,
+            &mut deck.chains,
+            (deck.walls, origin),
+            &pred,
+        );
+        let before = deck.contents_momenta(o);
+        let (p, m) = (before.momentum.x, before.mass_kg);
+        deck.momentum_before = p;
+        deck.last_step.before = p;
+        deck.last_step.mass_kg = m;
+        deck.particle_steps += deck.live.len() as u64;
+        if let Some(c) = deck.frames_3d.as_mut() {
+            c.before = before;
+        }
+        return;
+    }
     let (Ok(main), Ok(floating)) = (kin.get(deck.frames.0), kin.get(deck.frames.1)) else {
         return;
     };
@@ -152,16 +185,34 @@ pub(super) fn sense(
 ) {
     let deck = &mut *deck;
     let dt = clock.dt_s;
-    let (after, mass) = deck.contents();
+    let (after, fb) = if let Some(o) = deck.frames_3d.as_ref().map(|c| c.o_m) {
+        let now = deck.contents_momenta(o);
+        let on_floating = crate::machine::frames3d::clamps_b_wrench(&deck.world, &deck.chains, o);
+        if let Some(c) = deck.frames_3d.as_mut() {
+            c.wrenches = crate::machine::frames3d::FrameWrenches::from_momenta(
+                &c.before,
+                &now,
+                dt,
+                c.gravity_m_s2,
+                on_floating,
+            );
+            deck.force_main_n = c.wrenches.force_n[0].x;
+            deck.force_floating_n = c.wrenches.force_n[1].x;
+        }
+        (now.momentum.x, on_floating.0.x)
+    } else {
+        let (after, mass) = deck.contents();
+        let fb: f64 = deck
+            .chains
+            .iter()
+            .map(|c| c.anchor_force_n(&deck.world, End::B).x)
+            .sum();
+        let content_force = (after - deck.momentum_before) / dt - mass * deck.gravity_x_m_s2;
+        deck.force_floating_n = fb;
+        deck.force_main_n = -content_force - fb;
+        (after, fb)
+    };
     deck.last_step.after = after;
-    let fb: f64 = deck
-        .chains
-        .iter()
-        .map(|c| c.anchor_force_n(&deck.world, End::B).x)
-        .sum();
-    let content_force = (after - deck.momentum_before) / dt - mass * deck.gravity_x_m_s2;
-    deck.force_floating_n = fb;
-    deck.force_main_n = -content_force - fb;
     if slot.error.is_some() {
         return;
     }

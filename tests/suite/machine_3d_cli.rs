@@ -5,8 +5,9 @@
 //! in three directions and records the `/frames_3d` topic beside `/trace`, `/tf` and
 //! `/scene`; the loaded machine on the 3D frames (`worlds/machine_3d_loaded.ron`) runs,
 //! reports its points and records the deck's topics beside them; a bad
-//! `testbed.frames_3d` value or a deck of panels on the 3D frames is refused with one
-//! line naming the file and the field, and nothing is written.
+//! `testbed.frames_3d` value, or a deck of panels inclined otherwise than the 3D
+//! machine, is refused with one line naming the file and the field, and nothing is
+//! written; the deck of panels runs on the 3D frames (`flipflow screen`).
 
 use crate::common;
 
@@ -140,7 +141,8 @@ fn bad_3d_input_is_refused_naming_the_field() {
         );
         assert!(!out.exists());
     }
-    // The deck of panels still runs on the x-only frames only.
+    // A deck of panels on the 3D frames is inclined by the machine's inclination: a
+    // different screen.inclination_deg is refused.
     let screen = Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/screen_deck.ron");
     let dir_out = dir.join("never_dir");
     let o = flipflow(
@@ -149,11 +151,36 @@ fn bad_3d_input_is_refused_naming_the_field() {
     );
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(
-        !o.status.success() && err.contains("testbed.x_only"),
+        !o.status.success() && err.contains("screen.inclination_deg"),
         "{err}"
     );
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(!dir_out.exists());
+}
+
+#[test]
+fn the_screen_deck_runs_on_the_3d_frames() {
+    let dir = common::scratch("machine3d", "screen");
+    let out = dir.join("screen3d");
+    let screen = Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/screen_deck.ron");
+    let o = flipflow(
+        &[
+            "screen",
+            "--duration",
+            "0.3",
+            "--json",
+            "--set",
+            "testbed.x_only=false",
+            "--set",
+            "testbed.frames_3d.deck_inclination_deg=8",
+            "--out",
+        ],
+        &[&out, &screen],
+    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(out.join("screen.json").exists() && out.join("screen_deck.mcap").exists());
+    let topics = mcap_topics(&out.join("screen_deck.mcap"));
+    assert!(topics.iter().any(|t| t == "/frames_3d"), "{topics:?}");
 }
 
 #[test]

@@ -355,3 +355,128 @@ fn symmetric_loaded_3d_machine_reduces_to_the_x_only_one() {
     );
     assert!(worst.0 < 5e-2, "{}: {:e} of max |x1|", worst.1, worst.0);
 }
+
+/// Two slack panels fed 20 t/(h·m) on the 3D frames, deck inclined 15°.
+fn screen_3d() -> Scenario {
+    let mut s = Scenario {
+        name: "screen_3d_test".into(),
+        seed: 1,
+        ..Default::default()
+    };
+    s.machine.exciter.omega_rad_s = 70.0;
+    s.testbed.x_only = false;
+    s.testbed.dt_s = Some(4e-4);
+    s.testbed.panel_chain_copies = 10;
+    s.testbed.frames_3d.deck_inclination_deg = 15.0;
+    s.testbed.frames_3d.exciter.angle_deg = 45.0;
+    s.panel_chain = Some(flipflow::panel::PanelChainConfig {
+        mount_stretch: 0.98,
+        ..Default::default()
+    });
+    s.screen = Some(flipflow::scenario::ScreenConfig {
+        panels: 2,
+        inclination_deg: 15.0,
+        feed_rate_t_h_per_m: 20.0,
+        ..Default::default()
+    });
+    s.validate().unwrap();
+    s
+}
+
+/// The deck of panels on the 3D frames uses the same coupling: every step the frames
+/// receive exactly the external forces and the deck wrench measured the step before
+/// (× copies, nothing else: no x-only push besides), every panel's clamps end each
+/// step at their frame's material points, and particles fed at the top pass the
+/// apertures.
+#[test]
+fn the_screen_deck_on_the_3d_frames_follows_the_poses_and_screens() {
+    use flipflow::screen_deck::{self, ScreenDeckState};
+    let s = screen_3d();
+    let mut tb = Testbed::new(&s).unwrap();
+    screen_deck::install(&mut tb, &s).unwrap();
+    let copies = s.testbed.panel_chain_copies as f64;
+    let dt = tb.dt_s();
+    let eq = tb.world().resource::<Frames3dState>().machine.equilibrium;
+    // Every clamp: its frame, its body, its point in the unloaded geometry.
+    let clamps: Vec<_> = {
+        let d = tb.world().resource::<ScreenDeckState>();
+        let m3 = &tb.world().resource::<Frames3dState>().machine;
+        let na = flipflow::machine::frames3d::na;
+        d.chains
+            .iter()
+            .flat_map(|c| {
+                [
+                    (
+                        Body::Main,
+                        c.anchor_a,
+                        c.anchor_rest_m(flipflow::panel::End::A),
+                    ),
+                    (
+                        Body::Floating,
+                        c.anchor_b,
+                        c.anchor_rest_m(flipflow::panel::End::B),
+                    ),
+                ]
+            })
+            .map(|(b, h, p)| (b, h, m3.unloaded_point(&eq, b, &na(p))))
+            .collect()
+    };
+    assert_eq!(clamps.len(), 4);
+    let (mut worst_momentum, mut worst_gap, mut range_y) =
+        (0.0f64, 0.0f64, [f64::INFINITY, f64::NEG_INFINITY]);
+    let steps = 2000; // 0.8 s: the feed reaches the deck and particles pass
+    for _ in 0..steps {
+        let (ext, g, m_frames) = {
+            let m3 = &tb.world().resource::<Frames3dState>().machine;
+            let st = states(&tb);
+            let f = m3.forces(&st, tb.time_s(), &vec![0.0; m3.shear_count()]);
+            let m: f64 = m3.frames.iter().map(|f| f.mass_kg).sum();
+            (f.force_n[0] + f.force_n[1], m3.gravity_m_s2, m)
+        };
+        let applied = {
+            let d = tb.world().resource::<ScreenDeckState>();
+            d.frames_3d.as_ref().unwrap().wrenches.total_force_n()
+        };
+        let p_frames = frames_momentum(&tb);
+        tb.step().unwrap();
+        let change = frames_momentum(&tb) - p_frames;
+        let want = (ext + g * m_frames + applied * copies) * dt;
+        let scale = (ext.norm() + g.norm() * m_frames) * dt;
+        worst_momentum = worst_momentum.max((change - want).norm() / scale);
+        let st = states(&tb);
+        let d = tb.world().resource::<ScreenDeckState>();
+        let m3 = &tb.world().resource::<Frames3dState>().machine;
+        for (k, (b, h, p0)) in clamps.iter().enumerate() {
+            let (want, _) = m3.material_point(&st, *b, p0);
+            let at = flipflow::machine::frames3d::na(d.world.bodies[*h].translation());
+            worst_gap = worst_gap.max((at - want).norm());
+            if k == 0 {
+                range_y = [range_y[0].min(at.y), range_y[1].max(at.y)];
+            }
+        }
+    }
+    let d = tb.world().resource::<ScreenDeckState>();
+    let under: usize = d
+        .ledger
+        .balance(tb.time_s())
+        .iter()
+        .map(|b| b.undersize)
+        .sum();
+    let omega_dt = s.machine.exciter.omega_rad_s * dt;
+    let ay = range_y[1] - range_y[0];
+    eprintln!(
+        "screen deck on the 3D frames: frames' momentum against external + applied deck \
+         force {worst_momentum:.2e}; clamps within {worst_gap:.2e} m of their material points \
+         (the first clamp A moved {ay:.3e} m normal to the deck); {under} particles passed, \
+         {} on the deck",
+        d.on_deck()
+    );
+    assert!(worst_momentum < 1e-9, "{worst_momentum:e}");
+    // As for the loaded machine: the prediction's a·dt², against the whole motion a
+    // clamp that followed x only would miss.
+    assert!(
+        worst_gap < 4.0 * omega_dt * omega_dt * 5e-3,
+        "{worst_gap:e}"
+    );
+    assert!(under > 0, "particles pass the apertures");
+}
