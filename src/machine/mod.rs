@@ -39,6 +39,18 @@
 //! A particle that passes an aperture (screening) or leaves the deck is removed from the
 //! world once it is clear of the deck.
 //!
+//! ## On the 3D frames
+//! With `testbed.x_only: false` ([`frames3d`], written once for this deck and the
+//! deck of panels of [`crate::screen_deck`]) the deck's world has the machine's axes
+//! and its inclined gravity g·(sin α, −cos α, 0); clamp A and the walls follow the main
+//! frame's full pose (translation and rotation, predicted to t_{n+1} from its linear
+//! and angular velocity), clamp B the floating frame's; the floating frame receives
+//! clamp B's whole joint reaction (force at the clamp and the end link's torque), the
+//! main frame the rest of the force F = ΔP/dt − m·g and torque T = ΔL/dt − Σ r × m·g
+//! that the contents received (both vectors, L about a fixed point). The frames start
+//! at the static equilibrium that holds the deck's weight and the panel's pretension
+//! (docs/machine_3d.md).
+//!
 //! ## Two rapier worlds
 //! The frames stay in the testbed's world with one solver substep; the deck has its
 //! own world with the particles' parameters (length unit = smallest diameter, stiff

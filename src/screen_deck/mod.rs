@@ -32,6 +32,13 @@
 //! segments and the particles in the world (the same bodies before and after the step:
 //! particles are fed before P is taken and removed after).
 //!
+//! On the 3D frames (`testbed.x_only: false`) the deck uses the loaded machine's 3D
+//! coupling ([`crate::machine::frames3d`]): the deck's world has the machine's axes and
+//! gravity (so `screen.inclination_deg` must equal
+//! `testbed.frames_3d.deck_inclination_deg`), every clamp and the walls follow their
+//! frame's full pose, and the frames receive the deck's force and torque from the
+//! contents' linear and angular momenta.
+//!
 //! ## Feed and products
 //! A [`crate::screen::Feeder`] puts particles of the feed's classes into a box over the
 //! first panel at the feed rate; each is recorded in a [`crate::screen::Ledger`]. A

@@ -25,7 +25,9 @@
 //! element at its mount points (supports, one RSS per shear spring, the panel
 //! element), the exciter along its direction through its point, gravity on the
 //! inclined deck; the frames start at the static equilibrium [`machine3d`] solves
-//! (docs/machine_3d.md).
+//! (docs/machine_3d.md). A loaded deck (`crate::machine`, `crate::screen_deck`) puts
+//! its static loads into that equilibrium ([`Testbed::remake_machine_3d`]) and drives
+//! its parts with the frames' full poses.
 //!
 //! ## Integration
 //! rapier3d-f64 0.36 (the f64 build of rapier 0.36): the support springs are stiff
