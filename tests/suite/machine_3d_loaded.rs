@@ -4,6 +4,8 @@
 //!   deck contents together change momentum by gravity, the supports and the exciter
 //!   only (up to the deck wrench of the first step, the static loads, and of the last,
 //!   not yet applied);
+//! - with a bare panel the main frame's wrench from the contents' momenta is clamp
+//!   A's joint reaction, force and torque (the angular bookkeeping, independently);
 //! - at rest (exciter off, the bed landed) the deck's force on the frames is its weight
 //!   on the inclined deck, and its torque about the fixed point is the weight's through
 //!   the contents' centre of mass; the frames start at the equilibrium that already
@@ -14,7 +16,9 @@
 //! - in the symmetric limit (both centres of mass on the clamps' line, β = 0, level
 //!   deck) x1 and x2 equal the x-only loaded machine's within 0.5 % (the panel's
 //!   pretension, held in the 3D equilibrium, is the difference) and the rotations stay
-//!   below 5 % of x1.
+//!   below 5 % of x1;
+//! - the deck of panels on the 3D frames uses the same coupling: its clamps follow the
+//!   frames' poses and the frames get exactly the deck's force.
 
 use flipflow::analysis::{SteadySettings, steady_state};
 use flipflow::engine::RunOptions;
@@ -479,4 +483,50 @@ fn the_screen_deck_on_the_3d_frames_follows_the_poses_and_screens() {
         "{worst_gap:e}"
     );
     assert!(under > 0, "particles pass the apertures");
+}
+
+/// Independently of the momentum bookkeeping: with a bare panel (no particles, no
+/// walls in contact) and one deck substep (0.3 s at dt 1e-4 s, so rapier's stored
+/// joint impulse is the step's whole impulse), the main frame's wrench from the
+/// contents' linear and angular momenta equals clamp A's joint reaction — its force,
+/// and its torque about O (the force at the clamp's origin and the end link's torque)
+/// — at every step, to the precision rapier reports a joint reaction with (2.9e-4 for
+/// the x-only machine's clamps, tests/suite/machine_coupling.rs).
+#[test]
+fn with_a_bare_panel_the_main_frame_gets_clamp_a_reaction() {
+    let mut s = loaded_3d(0);
+    // One substep samples the particles' contacts twice per period up to 1.4e-4 s.
+    s.testbed.dt_s = Some(1e-4);
+    s.testbed.deck_solver_substeps = Some(1);
+    let mut tb = Testbed::new(&s).unwrap();
+    machine::install(&mut tb, &s).unwrap();
+    let span = {
+        let c = &tb.world().resource::<DeckState>().deck.chain.config;
+        c.mount_stretch * c.length_m
+    };
+    let (mut worst_f, mut worst_t, mut scale_t) = (0.0f64, 0.0f64, 0.0f64);
+    let na = flipflow::machine::frames3d::na;
+    for _ in 0..3000 {
+        tb.step().unwrap();
+        let d = tb.world().resource::<DeckState>();
+        let c = d.frames_3d.as_ref().unwrap();
+        let chain = &d.deck.chain;
+        let a = flipflow::panel::End::A;
+        let fa = na(chain.anchor_force_n(&d.world, a));
+        let ma = na(chain.anchor_torque_n_m(&d.world, a));
+        let pa = na(d.world.bodies[chain.anchor_a].translation()) - c.o_m;
+        let ta = pa.cross(&fa) + ma;
+        let w = &c.wrenches;
+        worst_f = worst_f.max((w.force_n[0] - fa).norm() / fa.norm());
+        worst_t = worst_t.max((w.torque_about_o_n_m[0] - ta).norm());
+        // A force error at the panel's far end turns into this torque error.
+        scale_t = scale_t.max(fa.norm() * span);
+    }
+    let rel_t = worst_t / scale_t;
+    eprintln!(
+        "bare panel: main frame's wrench against clamp A's reaction: force {worst_f:.2e}, \
+         torque {rel_t:.2e} of |F_A|·span ({worst_t:.2e} N·m)"
+    );
+    assert!(worst_f < 3e-4, "force {worst_f:e}");
+    assert!(rel_t < 3e-4, "torque {worst_t:e} N·m against {scale_t:e}");
 }
