@@ -11,6 +11,7 @@ use crate::dem::{DEFAULT_MAX_SPEED_M_S, ScreeningCounter};
 use crate::panel::deck::PanelDeck;
 use crate::scenario::Scenario;
 use crate::testbed::components::{ElementForce, FrameRole, KelvinVoigt, Kinematics, PanelElement};
+use crate::testbed::resources::Frames3dState;
 use crate::testbed::{StepSet, Testbed, TestbedError};
 use crate::trace::Trace;
 
@@ -82,8 +83,19 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
     );
     let stroke = panel.end_wall_stroke_m;
     let particles = &scenario.particles;
+    // On the 3D frames the deck's world has the machine's axes and its gravity,
+    // g·(sin α, −cos α, 0) on a deck inclined by α; on the x-only frames the deck is
+    // level.
+    let gravity_3d = tb
+        .world()
+        .get_resource::<Frames3dState>()
+        .map(|f3| f3.machine.gravity_m_s2);
+    let gravity = gravity_3d.map_or(
+        Vector::new(0.0, -crate::constants::GRAVITY_M_S2, 0.0),
+        super::frames3d::gl,
+    );
     let mut deck_world = PhysicsWorld {
-        gravity: Vector::new(0.0, -crate::constants::GRAVITY_M_S2, 0.0),
+        gravity,
         integration_parameters: crate::dem::particle_integration_parameters(
             dt,
             particles.min_radius_m(),
@@ -126,9 +138,22 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
         [deck_origin.x, deck_origin.x + span],
     );
     let n = deck.bed.len();
+    let copies = config.panel_chain_copies as f64;
+    let frames_3d = match gravity_3d {
+        Some(g) => Some(super::frames3d::couple(
+            tb,
+            std::slice::from_ref(&deck.chain),
+            deck.particle_mass_kg,
+            deck.origin_m,
+            g,
+            copies,
+        )?),
+        None => None,
+    };
     let every = tb.config().decimation(SCREENING_RATE_HZ, dt);
     let world = tb.world_mut();
     // The chain replaces the lumped panel element.
+    // (On the 3D frames the machine's own panel element went in `frames3d::couple`.)
     let kv: Vec<Entity> = world
         .query_filtered::<Entity, (With<PanelElement>, With<KelvinVoigt>)>()
         .iter(world)
@@ -141,7 +166,7 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
         world: deck_world,
         hooks: deck.bed.hooks(),
         deck,
-        copies: config.panel_chain_copies as f64,
+        copies,
         frames: (main, floating),
         alive: vec![true; n],
         screening,
@@ -159,6 +184,7 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
             DEFAULT_MAX_SPEED_M_S,
             crate::constants::GRAVITY_M_S2,
         ),
+        frames_3d,
     });
     let schedule = tb.schedule_mut();
     schedule.add_systems(
