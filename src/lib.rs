@@ -24,6 +24,7 @@ pub mod numeric;
 pub mod optimize;
 pub mod output;
 pub mod panel;
+pub mod panel_load;
 pub mod plot;
 pub mod record;
 pub mod reference;

@@ -258,7 +258,7 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
         rec.damping_n_s_per_m,
         rec.mass_kg,
     );
-    let files = write_outputs(&id, &dir)?;
+    let files = write_outputs(&id, &panel::FitFile::of(&id, &s.particles, &s.name), &dir)?;
     let summary = Summary {
         scenario: &s.name,
         end: id.end.label(),
@@ -601,7 +601,7 @@ pub fn merge(
             connected_mass_kg: d0.connected_mass_kg,
         },
     );
-    let files = write_outputs(&id, out)?;
+    let files = write_outputs(&id, &panel::FitFile::of(&id, &s.particles, &s.name), out)?;
     let rec = id.recommend(d0.recommend_for);
     let result = format!(
         "{}: k_ez(n) = {}; for n = {}: --set machine.panel.stiffness_n_per_m={:.1} --set machine.panel.damping_n_s_per_m={:.2}",
@@ -643,7 +643,13 @@ struct IdentifyCsvRow {
     loss_angle_std_deg: f64,
 }
 
-fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<Vec<String>> {
+/// Write `identify.csv`, the fits (`identify_fit.json`, [`panel::FitFile`]), the
+/// traces and the figures of `id` into `dir`; the paths written.
+fn write_outputs(
+    id: &Identification,
+    fit: &panel::FitFile,
+    dir: &std::path::Path,
+) -> anyhow::Result<Vec<String>> {
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let mut files = Vec::new();
     let force = match id.force {
@@ -678,6 +684,10 @@ fn write_outputs(id: &Identification, dir: &std::path::Path) -> anyhow::Result<V
     });
     let path = dir.join("identify.csv");
     crate::output::write_csv_headed(&path, &IdentifyCsvRow::default(), rows)
+        .with_context(|| format!("writing {}", path.display()))?;
+    files.push(path.display().to_string());
+    let path = dir.join(panel::FIT_FILE_NAME);
+    fit.write(&path)
         .with_context(|| format!("writing {}", path.display()))?;
     files.push(path.display().to_string());
     for run in &id.runs {

@@ -31,6 +31,8 @@ use crate::cli::progress::Reporter;
 use crate::cli::shard::{self, Manifest};
 use crate::cli::signals;
 use crate::engine::{Divergence, RunOptions};
+use crate::panel::FitFile;
+use crate::panel_load::MachineLoad;
 use crate::plot::{Chart, Series, save_png};
 use crate::record::{Metadata, RUN_END_RECORD_NAME};
 use crate::screen_deck::{ScreenReport, ScreenRun};
@@ -65,6 +67,11 @@ pub struct ScreenArgs {
     /// files from the shards.
     #[arg(long, value_name = "I/N|auto")]
     pub shard: Option<String>,
+    /// The panel identification's fits (`identify_fit.json`, written by `flipflow
+    /// identify`): each panel's k_ez and c_dz at its mean particle count, and the lumped
+    /// model with their sum beside the frames' amplitudes (`panel_load.csv`).
+    #[arg(long, value_name = "FILE")]
+    pub identification: Option<PathBuf>,
     /// Run even beyond the step and CPU-time limits (not the memory and disk ones).
     #[arg(long)]
     pub force: bool,
@@ -96,9 +103,15 @@ struct Summary {
     on_deck: usize,
     lost: usize,
     report: ScreenReport,
+    /// With `--identification`: each panel's element, the lumped model with their sum
+    /// and the frames' amplitudes (`crate::panel_load`).
+    machine_load: Option<MachineLoad>,
     outputs: Vec<PathBuf>,
     #[serde(skip)]
     end_state: crate::engine::RunEnd,
+    /// The world file, for the lumped command line printed.
+    #[serde(skip)]
+    world: String,
 }
 
 /// Particles the deck is expected to hold: the feed's count rate times the time a
@@ -167,6 +180,11 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
     }
     let duration =
         crate::cli::common::checked_duration(args.duration.unwrap_or(base.solver.duration_s))?;
+    // The fit file is read and checked before anything runs or is written.
+    let fit = match &args.identification {
+        Some(p) => Some(FitFile::read(p)?),
+        None => None,
+    };
     // Every value's scenario is built and validated before any run starts.
     let mut variants = Vec::new();
     match &args.vary {
@@ -309,7 +327,7 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
             Some((p, x)) => dir.join(format!("{p}={x}")),
             None => dir.clone(),
         };
-        let summary = run_one(&args, &v.scenario, &d, duration, stop, &est)?;
+        let summary = run_one(&args, &v.scenario, &d, duration, fit.as_ref(), stop, &est)?;
         if let Some((p, x)) = &v.vary {
             let r = &summary.report;
             rows.push(StudyRow {
@@ -448,6 +466,7 @@ fn run_one(
     scenario: &crate::scenario::Scenario,
     dir: &Path,
     duration: f64,
+    fit: Option<&FitFile>,
     stop: &'static std::sync::atomic::AtomicBool,
     est: &crate::budget::Estimate,
 ) -> anyhow::Result<Summary> {
@@ -494,8 +513,27 @@ fn run_one(
         .context("finishing the recording")?;
     let run = ScreenRun::take(&mut tb, scenario, end.clone());
     let simulated_s = done as f64 * dt;
+    let machine_load = match (fit, &args.identification) {
+        (Some(fit), Some(path)) => Some(
+            crate::panel_load::machine_load(
+                scenario,
+                &run.report,
+                &run.trace,
+                duration,
+                fit,
+                &path.display().to_string(),
+            )
+            .with_context(|| format!("{origin}: the lumped model with the panels' elements"))?,
+        ),
+        _ => None,
+    };
     let mut outputs =
         write_outputs(dir, &run).with_context(|| format!("writing to {}", dir.display()))?;
+    if let Some(m) = &machine_load {
+        let p = dir.join("panel_load.csv");
+        write_panel_load(&p, m).with_context(|| format!("writing {}", p.display()))?;
+        outputs.push(p);
+    }
     if let Some(r) = &recorded {
         outputs.push(r.path.clone());
     }
@@ -522,8 +560,10 @@ fn run_one(
         on_deck: run.on_deck,
         lost: run.lost,
         report: run.report.clone(),
+        machine_load,
         outputs,
         end_state: end,
+        world: args.scenario.world.display().to_string(),
     };
     let json = serde_json::to_string_pretty(&summary).context("serialising screen.json")?;
     crate::output::write_atomic(&json_path, json.as_bytes())
@@ -631,9 +671,110 @@ fn print_summary(s: &Summary) {
             p.mean_depth_m * 1e3
         );
     }
+    print_machine_load(s);
     for o in &s.outputs {
         println!("wrote {}", o.display());
     }
+}
+
+/// The per-panel load and the machine, or how to get it.
+fn print_machine_load(s: &Summary) {
+    let Some(m) = &s.machine_load else {
+        println!(
+            "per-panel load and the machine: give --identification identify_fit.json (written by `flipflow identify WORLD --particles 0,400,800`)"
+        );
+        return;
+    };
+    println!(
+        "per-panel load ({}, mean count over the window; c_dz = 2 D √(k_ez m), Eq. 16):",
+        m.fit_file
+    );
+    println!("  panel  particles  k_ez N/m       D    m kg  c_dz N·s/m");
+    for p in &m.panels {
+        println!(
+            "  {:>5}  {:>9.1}  {:>8.1}  {:>6.4}  {:>6.3}  {:>10.3}{}",
+            p.panel,
+            p.mean_count,
+            p.stiffness_n_per_m,
+            p.loss_factor,
+            p.mass_kg,
+            p.damping_n_s_per_m,
+            if p.outside_fit {
+                "  (outside the identified counts: extrapolated)"
+            } else {
+                ""
+            }
+        );
+    }
+    println!(
+        "lumped element: {} × Σ = {:.1} N/m, {:.3} N·s/m (flipflow lumped {} --set machine.panel.stiffness_n_per_m={} --set machine.panel.damping_n_s_per_m={} --set solver.duration_s={})",
+        m.copies,
+        m.stiffness_n_per_m,
+        m.damping_n_s_per_m,
+        s.world,
+        m.stiffness_n_per_m,
+        m.damping_n_s_per_m,
+        m.lumped_duration_s
+    );
+    let row = |what: &str, a: &crate::panel_load::FrameAmplitudes| {
+        println!(
+            "  {what:<8} {:>6.2}–{:<6.2} {:>7}  {:>8.3}  {:>8.3}  {:>8.3}  {:>8.3}  {}",
+            a.from_s,
+            a.to_s,
+            a.cycles,
+            a.x1_m * 1e3,
+            a.x2_m * 1e3,
+            a.x1_fundamental_m * 1e3,
+            a.x2_fundamental_m * 1e3,
+            if a.settled { "steady" } else { "NOT steady" }
+        );
+    };
+    println!("  frames   window s       cycles  x1 mm     x2 mm     x1(ω) mm  x2(ω) mm");
+    row("testbed", &m.testbed);
+    match (&m.lumped, &m.lumped_error) {
+        (Some(l), _) => row("lumped", l),
+        (None, e) => println!(
+            "  lumped   not run: {}",
+            e.as_deref().unwrap_or("no element")
+        ),
+    }
+}
+
+/// `panel_load.csv`: per panel the mean count and its element, then the sum.
+fn write_panel_load(path: &Path, m: &MachineLoad) -> anyhow::Result<()> {
+    use crate::output::{commit_csv, csv_writer};
+    let mut w = csv_writer(path)?;
+    w.write_record([
+        "panel",
+        "mean_count",
+        "stiffness_n_per_m",
+        "loss_factor",
+        "mass_kg",
+        "damping_n_s_per_m",
+        "outside_fit",
+    ])?;
+    for p in &m.panels {
+        w.write_record([
+            p.panel.to_string(),
+            format!("{}", p.mean_count),
+            format!("{}", p.stiffness_n_per_m),
+            format!("{}", p.loss_factor),
+            format!("{}", p.mass_kg),
+            format!("{}", p.damping_n_s_per_m),
+            p.outside_fit.to_string(),
+        ])?;
+    }
+    w.write_record([
+        format!("sum x {}", m.copies),
+        String::new(),
+        format!("{}", m.stiffness_n_per_m),
+        String::new(),
+        String::new(),
+        format!("{}", m.damping_n_s_per_m),
+        String::new(),
+    ])?;
+    commit_csv(w)?;
+    Ok(())
 }
 
 /// Write the CSVs and PNGs of `run` under `dir`; the paths written.

@@ -22,6 +22,7 @@ pub mod chain;
 pub mod deck;
 pub mod estimate;
 pub mod fit;
+pub mod fit_file;
 pub mod identify;
 pub mod rig;
 pub mod tension;
@@ -30,6 +31,7 @@ pub use crate::scenario::{IdentifyConfig, POLYURETHANE_DENSITY_KG_M3, PanelChain
 pub use chain::{End, PanelChain};
 pub use deck::PanelDeck;
 pub use fit::PolyFit;
+pub use fit_file::{FIT_FILE_NAME, FitFile, FitFileError};
 pub use identify::{
     EndForce, Identification, IdentifyControl, IdentifyFit, IdentifyRow, IdentifyStudy,
     LoopFigures, Recommendation, identify, identify_with,

@@ -75,6 +75,7 @@ mod scenario_set_variants;
 mod screen_cli;
 mod screen_conveying;
 mod screen_deck;
+mod screen_panel_load;
 mod screen_passage;
 mod spring_tangent;
 mod spring_x0_tracker;
