@@ -103,6 +103,15 @@ impl FrameAmplitudes {
 pub struct MachineLoad {
     /// The fit file read.
     pub fit_file: String,
+    /// The identified panel's mount stretch and drive frequency (rad/s), and the
+    /// deck's: where they differ the fit describes another panel (the summary says so).
+    pub fit_mount_stretch: f64,
+    /// See `fit_mount_stretch`.
+    pub fit_omega_rad_s: f64,
+    /// The deck's `panel_chain.mount_stretch`.
+    pub deck_mount_stretch: f64,
+    /// The deck's `machine.exciter.omega_rad_s`.
+    pub deck_omega_rad_s: f64,
     /// Each panel's element.
     pub panels: Vec<PanelElement>,
     /// `testbed.panel_chain_copies`.
@@ -237,6 +246,13 @@ pub fn machine_load(
     };
     Ok(MachineLoad {
         fit_file: fit_file.into(),
+        fit_mount_stretch: fit.mount_stretch,
+        fit_omega_rad_s: fit.omega_rad_s,
+        deck_mount_stretch: scenario
+            .panel_chain
+            .as_ref()
+            .map_or(f64::NAN, |p| p.mount_stretch),
+        deck_omega_rad_s: scenario.machine.exciter.omega_rad_s,
         panels,
         copies,
         stiffness_n_per_m: k,

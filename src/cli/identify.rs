@@ -1,9 +1,10 @@
 //! `flipflow identify WORLD --particles 0,100,400,600,800`: the panel identification
 //! of §3.3–3.4. Runs the rig of `crate::panel` once per particle count (in parallel),
 //! prints K (Eq. 10), D (Eq. 12), θ (Eq. 11) and the fits k_ez(n), D(n), c_dz(n)
-//! (Eqs. 14–17), writes `identify.csv`, the loops (`identify_loops.png`, Fig. 8) and K
-//! and θ against n (`identify_k_theta.png`, Fig. 9), and prints the k_ez and c_dz a
-//! lumped scenario should use.
+//! (Eqs. 14–17), writes `identify.csv`, the fits as a file (`identify_fit.json`,
+//! [`panel::FitFile`], which `flipflow screen --identification` reads), the loops
+//! (`identify_loops.png`, Fig. 8) and K and θ against n (`identify_k_theta.png`, Fig. 9),
+//! and prints the k_ez and c_dz a lumped scenario should use.
 //!
 //! The rig runs are estimated first (runs, steps, particles, memory) and refused beyond
 //! this machine's limits (`crate::budget`). SIGINT and SIGTERM stop every rig run
@@ -258,7 +259,17 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
         rec.damping_n_s_per_m,
         rec.mass_kg,
     );
-    let files = write_outputs(&id, &panel::FitFile::of(&id, &s.particles, &s.name), &dir)?;
+    let files = write_outputs(
+        &id,
+        &panel::FitFile::of(
+            &id,
+            &s.particles,
+            &s.name,
+            pc.mount_stretch,
+            cfg.omega_rad_s,
+        ),
+        &dir,
+    )?;
     let summary = Summary {
         scenario: &s.name,
         end: id.end.label(),
@@ -601,7 +612,17 @@ pub fn merge(
             connected_mass_kg: d0.connected_mass_kg,
         },
     );
-    let files = write_outputs(&id, &panel::FitFile::of(&id, &s.particles, &s.name), out)?;
+    let files = write_outputs(
+        &id,
+        &panel::FitFile::of(
+            &id,
+            &s.particles,
+            &s.name,
+            pc.mount_stretch,
+            cfg.omega_rad_s,
+        ),
+        out,
+    )?;
     let rec = id.recommend(d0.recommend_for);
     let result = format!(
         "{}: k_ez(n) = {}; for n = {}: --set machine.panel.stiffness_n_per_m={:.1} --set machine.panel.damping_n_s_per_m={:.2}",

@@ -224,6 +224,9 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
         &[
             format!("{:x}:{}", duration.to_bits(), args.no_record),
             args.vary.clone().unwrap_or_default(),
+            fit.as_ref().map_or(String::new(), |f| {
+                serde_json::to_string(f).unwrap_or_default()
+            }),
         ]
         .into_iter()
         .chain(variants.iter().map(|v| v.scenario.to_ron()))
@@ -689,6 +692,12 @@ fn print_machine_load(s: &Summary) {
         "per-panel load ({}, mean count over the window; c_dz = 2 D √(k_ez m), Eq. 16):",
         m.fit_file
     );
+    if m.fit_mount_stretch != m.deck_mount_stretch || m.fit_omega_rad_s != m.deck_omega_rad_s {
+        println!(
+            "  note: the fit is of a panel mounted at stretch {} driven at {} rad/s; the deck's panels: {} at {} rad/s",
+            m.fit_mount_stretch, m.fit_omega_rad_s, m.deck_mount_stretch, m.deck_omega_rad_s
+        );
+    }
     println!("  panel  particles  k_ez N/m       D    m kg  c_dz N·s/m");
     for p in &m.panels {
         println!(

@@ -14,7 +14,8 @@
 //!   "stiffness_coefficients": [7100.0, 120.0, -30.0],
 //!   "loss_factor_coefficients": [0.12, 0.05, 0.0],
 //!   "counts": [0, 100, 400, 600, 800],
-//!   "panel_mass_kg": 0.236, "particle_mass_kg": 0.0011, "connected_mass_kg": null }
+//!   "panel_mass_kg": 0.236, "particle_mass_kg": 0.0011, "connected_mass_kg": null,
+//!   "mount_stretch": 1.04, "omega_rad_s": 70.0 }
 //! ```
 
 use std::path::Path;
@@ -57,6 +58,11 @@ pub struct FitFile {
     pub particle_mass_kg: f64,
     /// The mass m of Eq. 16 if it was fixed, kg (else the rule above).
     pub connected_mass_kg: Option<f64>,
+    /// The identified panel's `panel_chain.mount_stretch` (a deck whose panels are
+    /// mounted otherwise carries other elements: the summary says so).
+    pub mount_stretch: f64,
+    /// The rig's drive frequency, rad/s.
+    pub omega_rad_s: f64,
 }
 
 /// A fit file that cannot be used: its path, what is wrong, and the fix.
@@ -73,7 +79,13 @@ pub struct FitFileError {
 
 impl FitFile {
     /// The fits of `id`, whose rig particles are `particles`, from scenario `scenario`.
-    pub fn of(id: &Identification, particles: &ParticlesConfig, scenario: &str) -> Self {
+    pub fn of(
+        id: &Identification,
+        particles: &ParticlesConfig,
+        scenario: &str,
+        mount_stretch: f64,
+        omega_rad_s: f64,
+    ) -> Self {
         let fractions = particles.fractions();
         let particle_mass_kg = particles
             .size_classes
@@ -93,6 +105,8 @@ impl FitFile {
             panel_mass_kg: id.panel_mass_kg,
             particle_mass_kg,
             connected_mass_kg: id.connected_mass_kg,
+            mount_stretch,
+            omega_rad_s,
         }
     }
 
@@ -144,6 +158,8 @@ impl FitFile {
             }
         };
         positive("n_scale", self.n_scale)?;
+        positive("mount_stretch", self.mount_stretch)?;
+        positive("omega_rad_s", self.omega_rad_s)?;
         positive("panel_mass_kg", self.panel_mass_kg)?;
         if !(self.particle_mass_kg.is_finite() && self.particle_mass_kg >= 0.0) {
             return Err(format!(
@@ -215,6 +231,8 @@ mod tests {
             panel_mass_kg: 0.25,
             particle_mass_kg: 0.001,
             connected_mass_kg: None,
+            mount_stretch: 1.04,
+            omega_rad_s: 70.0,
         }
     }
 

@@ -8,8 +8,8 @@
 //! - determinism: the same scenario and seed give the same products, another seed
 //!   other ones;
 //! - sense, on short runs: a larger aperture passes coarser particles (a larger cut
-//!   size); a finer feed gives a higher recovery; a higher feed rate a deeper bed (its
-//!   recovery is printed: it rose with the feed rate here, see the test).
+//!   size); a finer feed gives a higher recovery; on a bed a coarse layer deep, a
+//!   higher feed rate a deeper bed and a lower recovery (see the test for why there).
 
 use flipflow::engine::RunOptions;
 use flipflow::scenario::{PanelChainConfig, Scenario, ScreenConfig};
@@ -256,27 +256,58 @@ fn a_finer_feed_gives_a_higher_recovery() {
     );
 }
 
-/// A higher feed rate gives a deeper bed. (Its recovery is printed, not asserted: on
-/// these short runs of two slack panels recovery rose with the feed rate, 0.46 at
-/// 10 t/(h·m) against 0.57 at 40 over 0–1.5 s — a thin bed is thrown off the panel
-/// and its fines pass less; docs/screen.md.)
+/// On a bed already as deep as one layer of the coarse particles, a higher feed rate
+/// gives a deeper bed and a lower recovery (overload).
+///
+/// Conditions, and why: one panel of the default world at 15°, 1.5 s of feed and a
+/// 1 s steady window (0.5 s bins; the particles cross the panel in about 0.5 s), fed at
+/// 40 and 80 t/(h·m). At 40 the panel carries about 11 mm of bed, one layer of the
+/// 9–12 mm oversize; at 80 about 22 mm, two layers: the fines must percolate through
+/// the coarse particles to reach the apertures in the half second they spend on the
+/// panel, and fewer of them make it — the overload of a real screen. Below one layer
+/// the trend is the other way (0.24 at 20 t/(h·m), 0.28 at 40 on this panel; 0.24, 0.31,
+/// 0.35 at 10, 20, 40 on two panels): a thin bed on a panel that snaps from slack is
+/// thrown, and fines in flight do not pass; the bed's own mass damps the throw
+/// (docs/screen.md, "Feed rate and recovery").
 #[test]
-fn a_higher_feed_rate_gives_a_deeper_bed() {
+fn a_higher_feed_rate_on_a_layer_deep_bed_gives_a_deeper_bed_and_a_lower_recovery() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/screen_deck.ron");
     let run = |rate: f64| {
-        let mut s = small(4);
-        s.screen.as_mut().unwrap().feed_rate_t_h_per_m = rate;
-        let r = short_run(&s);
+        let mut s = Scenario::load(&path).unwrap();
+        s.apply_overrides(&[
+            "screen.panels=1".into(),
+            "screen.inclination_deg=15".into(),
+            "screen.bin_s=0.5".into(),
+            "screen.steady_window_s=1".into(),
+            format!("screen.feed_rate_t_h_per_m={rate}"),
+        ])
+        .unwrap();
+        s.validate().unwrap();
+        let r = screen_deck::simulate(&s, RunOptions::for_duration(2.5))
+            .unwrap()
+            .completed()
+            .unwrap()
+            .report;
         let depth = r.panels[0].mean_depth_m;
         let rec = r.separation.undersize_recovery.unwrap();
         eprintln!(
-            "{rate} t/(h·m): bed {:.2} mm on panel 0, recovery {rec:.3}",
-            depth * 1e3
+            "{rate} t/(h·m): bed {:.2} mm, recovery {rec:.3}, window {:.1}–{:.1} s, settled {}",
+            depth * 1e3,
+            r.window.from_s,
+            r.window.to_s,
+            r.window.settled
         );
-        depth
+        assert!(r.window.settled, "{rate} t/(h·m): the figures are steady");
+        (depth, rec)
     };
-    let (low, high) = (run(10.0), run(40.0));
+    let (d40, r40) = run(40.0);
+    let (d80, r80) = run(80.0);
     assert!(
-        high > 2.0 * low,
-        "bed depth {high} at 40 t/(h·m) against {low} at 10"
+        d80 > 1.5 * d40,
+        "bed depth {d80} at 80 t/(h·m) against {d40} at 40"
+    );
+    assert!(
+        r80 < r40,
+        "recovery {r80} at 80 t/(h·m) against {r40} at 40"
     );
 }

@@ -113,7 +113,9 @@ const FIT: &str = r#"{
   "counts": [0, 400, 800],
   "panel_mass_kg": 0.2,
   "particle_mass_kg": 0.001,
-  "connected_mass_kg": null
+  "connected_mass_kg": null,
+  "mount_stretch": 0.98,
+  "omega_rad_s": 70.0
 }"#;
 
 const SCREEN_SETS: [&str; 6] = [
