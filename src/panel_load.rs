@@ -263,3 +263,38 @@ pub fn machine_load(
         lumped_error,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn frame_amplitudes_take_the_whole_periods_inside_the_window() {
+        let s = Scenario::default();
+        let omega = s.machine.exciter.omega_rad_s;
+        let period = std::f64::consts::TAU / omega;
+        let dt = period / 200.0;
+        let mut trace = Trace::new(&crate::channels::ALL);
+        let mut row = vec![0.0; crate::channels::ALL.len()];
+        // x1 grows by half after 1 s: a window after it sees only the later amplitude.
+        for i in 0..=(2.0 / dt) as usize {
+            let t = i as f64 * dt;
+            let a1 = if t < 1.0 { 1e-3 } else { 1.5e-3 };
+            row[0] = a1 * (omega * t).cos();
+            row[1] = 9e-3 * (omega * t - 0.5).cos();
+            trace.push(t, &row);
+        }
+        let a = frame_amplitudes(&s, &trace, 1.05, 1.95, true);
+        let whole = ((1.95 / period).floor() - (1.05 / period).ceil()) as usize;
+        assert_eq!(a.cycles, whole);
+        assert!(a.from_s >= 1.05 && a.to_s <= 1.95 + 1e-9);
+        assert!(
+            (a.x1_fundamental_m - 1.5e-3).abs() < 1e-9,
+            "{}",
+            a.x1_fundamental_m
+        );
+        assert!((a.x2_fundamental_m - 9e-3).abs() < 1e-9);
+        assert!((a.x2_phase_lag_deg - 0.5f64.to_degrees()).abs() < 1e-6);
+        assert!((a.x1_m - 1.5e-3).abs() < 1.5e-3 * 1e-3, "{}", a.x1_m);
+    }
+}

@@ -166,6 +166,18 @@ struct StudyRow {
     ep_m: Option<f64>,
     holdup_kg: f64,
     mean_residence_s: Option<f64>,
+    /// With `--identification`: the lumped element Σ k_ez(n_i) (× copies), N/m.
+    panel_stiffness_n_per_m: Option<f64>,
+    /// Σ c_dz(n_i) (× copies), N·s/m.
+    panel_damping_n_s_per_m: Option<f64>,
+    /// The testbed's x1 and x2 over the window, m.
+    testbed_x1_m: Option<f64>,
+    /// See `testbed_x1_m`.
+    testbed_x2_m: Option<f64>,
+    /// The lumped model's x1 and x2 with that element, m.
+    lumped_x1_m: Option<f64>,
+    /// See `lumped_x1_m`.
+    lumped_x2_m: Option<f64>,
 }
 
 /// Run `flipflow screen`.
@@ -333,6 +345,7 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
         let summary = run_one(&args, &v.scenario, &d, duration, fit.as_ref(), stop, &est)?;
         if let Some((p, x)) = &v.vary {
             let r = &summary.report;
+            let m = summary.machine_load.as_ref();
             rows.push(StudyRow {
                 path: p.clone(),
                 value: x.clone(),
@@ -346,6 +359,12 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
                 ep_m: r.separation.ep_m,
                 holdup_kg: r.holdup_kg,
                 mean_residence_s: r.mean_residence_s,
+                panel_stiffness_n_per_m: m.map(|m| m.stiffness_n_per_m),
+                panel_damping_n_s_per_m: m.map(|m| m.damping_n_s_per_m),
+                testbed_x1_m: m.map(|m| m.testbed.x1_m),
+                testbed_x2_m: m.map(|m| m.testbed.x2_m),
+                lumped_x1_m: m.and_then(|m| m.lumped.as_ref()).map(|l| l.x1_m),
+                lumped_x2_m: m.and_then(|m| m.lumped.as_ref()).map(|l| l.x2_m),
             });
         }
         last_end = summary.end_state.clone();

@@ -251,6 +251,43 @@ fn the_lumped_element_is_the_sum_of_the_panels_and_runs_like_lumped() {
 }
 
 #[test]
+fn a_study_tabulates_each_runs_element_and_amplitudes() {
+    let dir = common::scratch("panel_load", "study");
+    let fit_path = dir.join("fit.json");
+    std::fs::write(&fit_path, FIT).unwrap();
+    let out = dir.join("out");
+    let o = flipflow()
+        .args(["screen", &world("screen_deck.ron"), "--no-record"])
+        .args(["--duration", "0.4", "--set", "screen.panels=1"])
+        .args(["--vary", "screen.feed_rate_t_h_per_m=10,30"])
+        .arg("--identification")
+        .arg(&fit_path)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let mut r = csv::Reader::from_path(out.join("study.csv")).unwrap();
+    let rows: Vec<std::collections::HashMap<String, String>> =
+        r.deserialize().collect::<Result<_, _>>().unwrap();
+    assert_eq!(rows.len(), 2);
+    for row in &rows {
+        let run = out.join(format!("screen.feed_rate_t_h_per_m={}", row["value"]));
+        let j: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(run.join("screen.json")).unwrap())
+                .unwrap();
+        let m = &j["machine_load"];
+        let col = |c: &str| row[c].parse::<f64>().unwrap();
+        assert_eq!(col("panel_stiffness_n_per_m"), f(&m["stiffness_n_per_m"]));
+        assert_eq!(col("panel_damping_n_s_per_m"), f(&m["damping_n_s_per_m"]));
+        assert_eq!(col("testbed_x2_m"), f(&m["testbed"]["x2_m"]));
+        assert_eq!(col("lumped_x2_m"), f(&m["lumped"]["x2_m"]));
+        assert!(run.join("panel_load.csv").is_file());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
 fn without_a_fit_the_summary_says_how_to_get_one() {
     let dir = common::scratch("panel_load", "none");
     let o = flipflow()
