@@ -20,7 +20,7 @@ use serde::Serialize;
 use crate::analysis::SteadySettings;
 use crate::analysis::cycles::{self, CycleAmplitudes, SteadyWindow};
 use crate::engine::RunOptions;
-use crate::lumped::{self, LumpedError};
+use crate::lumped;
 use crate::panel::FitFile;
 use crate::scenario::Scenario;
 use crate::screen_deck::ScreenReport;
@@ -124,8 +124,7 @@ pub struct MachineLoad {
     pub testbed: FrameAmplitudes,
     /// Simulated duration of the lumped run (the screen run's), s.
     pub lumped_duration_s: f64,
-    /// The lumped model with that element (None: the element is not physical, see
-    /// `lumped_error`).
+    /// The lumped model with that element (None: it did not run, see `lumped_error`).
     pub lumped: Option<FrameAmplitudes>,
     /// Why the lumped model did not run, if it did not.
     pub lumped_error: Option<String>,
@@ -212,7 +211,9 @@ pub fn lumped_scenario(scenario: &Scenario, k: f64, c: f64, duration_s: f64) -> 
 
 /// The per-panel load and the machine of a screen run of `scenario` (its report
 /// `report` and frames' trace `trace`, `duration_s` simulated) with the fits `fit`
-/// read from `fit_file`.
+/// read from `fit_file`. A lumped model that cannot run (an element that is not
+/// physical, Newton's failure, a divergence) is reported in `lumped_error`, so the
+/// screen run's own outputs are written whatever it does.
 pub fn machine_load(
     scenario: &Scenario,
     report: &ScreenReport,
@@ -220,7 +221,7 @@ pub fn machine_load(
     duration_s: f64,
     fit: &FitFile,
     fit_file: &str,
-) -> Result<MachineLoad, LumpedError> {
+) -> MachineLoad {
     let copies = scenario.testbed.panel_chain_copies;
     let (panels, k, c) = panel_elements(report, fit, copies);
     let w = &report.window;
@@ -228,23 +229,26 @@ pub fn machine_load(
     let s = lumped_scenario(scenario, k, c, duration_s);
     let (lumped, lumped_error) = match s.validate() {
         Err(e) => (None, Some(e.to_string())),
-        Ok(()) => {
-            let run = lumped::simulate(&s, RunOptions::for_duration(duration_s))?.completed()?;
-            let st = &run.steady;
-            let bounds = cycles::cycle_bounds(&run.trace.time_s, SteadySettings::of(&s).period_s());
-            (
-                Some(FrameAmplitudes::of(
+        Ok(()) => match lumped::simulate(&s, RunOptions::for_duration(duration_s))
+            .and_then(|r| r.completed())
+        {
+            Err(e) => (None, Some(e.to_string())),
+            Ok(run) => {
+                let st = &run.steady;
+                let period = SteadySettings::of(&s).period_s();
+                let bounds = cycles::cycle_bounds(&run.trace.time_s, period);
+                let a = FrameAmplitudes::of(
                     &st.window,
                     &bounds,
                     st.x1.clone(),
                     st.x2.clone(),
                     &run.trace.time_s,
-                )),
-                None,
-            )
-        }
+                );
+                (Some(a), None)
+            }
+        },
     };
-    Ok(MachineLoad {
+    MachineLoad {
         fit_file: fit_file.into(),
         fit_mount_stretch: fit.mount_stretch,
         fit_omega_rad_s: fit.omega_rad_s,
@@ -261,7 +265,7 @@ pub fn machine_load(
         lumped_duration_s: duration_s,
         lumped,
         lumped_error,
-    })
+    }
 }
 
 #[cfg(test)]

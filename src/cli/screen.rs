@@ -536,17 +536,14 @@ fn run_one(
     let run = ScreenRun::take(&mut tb, scenario, end.clone());
     let simulated_s = done as f64 * dt;
     let machine_load = match (fit, &args.identification) {
-        (Some(fit), Some(path)) => Some(
-            crate::panel_load::machine_load(
-                scenario,
-                &run.report,
-                &run.trace,
-                duration,
-                fit,
-                &path.display().to_string(),
-            )
-            .with_context(|| format!("{origin}: the lumped model with the panels' elements"))?,
-        ),
+        (Some(fit), Some(path)) => Some(crate::panel_load::machine_load(
+            scenario,
+            &run.report,
+            &run.trace,
+            duration,
+            fit,
+            &path.display().to_string(),
+        )),
         _ => None,
     };
     let mut outputs =

@@ -287,6 +287,35 @@ fn a_study_tabulates_each_runs_element_and_amplitudes() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A fit whose element is not physical at the deck's counts (D < 0, so c_dz < 0): the
+/// screen run's outputs are written, the lumped model is reported as not run and why.
+#[test]
+fn an_unphysical_element_is_reported_and_the_run_still_writes_its_outputs() {
+    let dir = common::scratch("panel_load", "unphysical");
+    let fit_path = dir.join("fit.json");
+    std::fs::write(&fit_path, FIT.replace("[0.1, 0.05]", "[-0.1]")).unwrap();
+    let out = dir.join("out");
+    let o = flipflow()
+        .args(["screen", &world("screen_deck.ron"), "--no-record", "--json"])
+        .args(["--duration", "0.3", "--set", "screen.panels=1"])
+        .arg("--identification")
+        .arg(&fit_path)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let j = json_of(&o);
+    let m = &j["machine_load"];
+    assert!(f(&m["damping_n_s_per_m"]) < 0.0);
+    assert!(m["lumped"].is_null(), "{m}");
+    let why = m["lumped_error"].as_str().unwrap();
+    assert!(why.contains("machine.panel.damping_n_s_per_m"), "{why}");
+    for file in ["screen.json", "panel_load.csv", "partition.csv"] {
+        assert!(out.join(file).is_file(), "{file}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn without_a_fit_the_summary_says_how_to_get_one() {
     let dir = common::scratch("panel_load", "none");
