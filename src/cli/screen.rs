@@ -160,6 +160,8 @@ struct StudyRow {
     settled: bool,
     throughput_t_h: f64,
     throughput_t_h_per_m: f64,
+    /// Mass fed over the window, t/h (below the rate set when the feed box was full).
+    fed_t_h: f64,
     undersize_recovery: Option<f64>,
     oversize_contamination: Option<f64>,
     d50_m: Option<f64>,
@@ -353,6 +355,7 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
                 settled: r.window.settled,
                 throughput_t_h: r.throughput_t_h,
                 throughput_t_h_per_m: r.throughput_t_h_per_m,
+                fed_t_h: r.fed_t_h,
                 undersize_recovery: r.separation.undersize_recovery,
                 oversize_contamination: r.separation.oversize_contamination,
                 d50_m: r.separation.d50_m,
@@ -650,6 +653,21 @@ fn print_summary(s: &Summary) {
         r.throughput_t_h_per_m,
         r.oversize_t_h,
         r.undersize_t_h
+    );
+    let short = r.fed_t_h < 0.95 * r.feed_rate_t_h;
+    println!(
+        "fed over the window {:.3} t/h ({:.1} % of the rate set{}), {} finer than the cut ({:.1} % set); the feed box had no room for {:.2} s of the run{}",
+        r.fed_t_h,
+        100.0 * r.fed_t_h / r.feed_rate_t_h.max(f64::MIN_POSITIVE),
+        if short { ": SHORT" } else { "" },
+        opt_pct(r.fed_fine_fraction),
+        100.0 * r.feed_fine_fraction,
+        r.feed_blocked_s,
+        if short {
+            "; the figures are of what was fed: enlarge the box (screen.feed_box_length_m, feed_box_height_m) or lower the rate"
+        } else {
+            ""
+        }
     );
     let sep = &r.separation;
     println!(

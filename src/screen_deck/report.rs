@@ -58,6 +58,16 @@ pub struct ScreenReport {
     pub classes: Vec<SizeClass>,
     /// Feed rate set, t/h.
     pub feed_rate_t_h: f64,
+    /// Mass fed over the window, t/h: below the rate set when the feed box had no room
+    /// for every particle owed (`feed_blocked_s`).
+    pub fed_t_h: f64,
+    /// Mass fraction finer than the cut of what was fed over the window (the box
+    /// places small spheres where large ones find no room, so a short feed is finer).
+    pub fed_fine_fraction: Option<f64>,
+    /// Mass fraction finer than the cut of the feed set.
+    pub feed_fine_fraction: f64,
+    /// Time the feed box had no room for a particle owed, over the whole run, s.
+    pub feed_blocked_s: f64,
     /// Products' mass rate over the window, t/h (the throughput).
     pub throughput_t_h: f64,
     /// Throughput per metre of deck width, t/(h·m).
@@ -109,6 +119,8 @@ pub struct ReportSettings {
     pub pitch_m: f64,
     /// Simulated time reached, s.
     pub end_s: f64,
+    /// Time the feed box had no room for a particle owed, s.
+    pub feed_blocked_s: f64,
 }
 
 fn mean(v: &[f64]) -> f64 {
@@ -195,6 +207,24 @@ impl ScreenReport {
             })
             .collect();
         let t_h = |kg: f64| kg / window_s * 3.6;
+        // What was fed over the window, per class.
+        let (fed_to, fed_from) = (ledger.balance(to_s), ledger.balance(from_s));
+        let fed: Vec<f64> = fed_to
+            .iter()
+            .zip(&fed_from)
+            .map(|(b, a)| b.fed_kg - a.fed_kg)
+            .collect();
+        let fed_kg: f64 = fed.iter().sum();
+        let fine = |m: &[f64]| -> f64 {
+            classes
+                .iter()
+                .zip(m)
+                .filter(|(c, _)| c.diameter_m < s.cut_m)
+                .map(|(_, m)| m)
+                .sum()
+        };
+        let set: Vec<f64> = classes.iter().map(|c| c.mass_fraction).collect();
+        let set_total: f64 = set.iter().sum();
         Self {
             window: SteadyWindow {
                 settled,
@@ -206,6 +236,14 @@ impl ScreenReport {
             },
             classes: classes.to_vec(),
             feed_rate_t_h: s.feed_rate_kg_s * 3.6,
+            fed_t_h: t_h(fed_kg),
+            fed_fine_fraction: (fed_kg > 0.0).then(|| fine(&fed) / fed_kg),
+            feed_fine_fraction: if set_total > 0.0 {
+                fine(&set) / set_total
+            } else {
+                0.0
+            },
+            feed_blocked_s: s.feed_blocked_s,
             throughput_t_h: t_h(over + under),
             throughput_t_h_per_m: t_h(over + under) / s.width_m,
             oversize_t_h: t_h(over),

@@ -60,6 +60,7 @@ impl ScreenRun {
             span_m: deck.geometry.span_m,
             pitch_m: deck.geometry.pitch_m,
             end_s: steps as f64 * dt,
+            feed_blocked_s: deck.feeder.blocked_s(),
         };
         let report = ScreenReport::new(
             &deck.ledger,

@@ -311,3 +311,39 @@ fn a_higher_feed_rate_on_a_layer_deep_bed_gives_a_deeper_bed_and_a_lower_recover
         "recovery {r80} at 80 t/(h·m) against {r40} at 40"
     );
 }
+
+/// The feed the deck got: at a rate the feed box holds, the rate set with the set
+/// fine fraction; at one it cannot hold, less mass, finer (the box finds room for
+/// small spheres where large ones find none), and the time the box was full.
+#[test]
+fn a_feed_box_that_runs_out_of_room_is_reported_short_and_finer() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/screen_deck.ron");
+    let run = |rate: f64| {
+        let mut s = Scenario::load(&path).unwrap();
+        s.apply_overrides(&[
+            "screen.panels=1".into(),
+            "screen.inclination_deg=15".into(),
+            format!("screen.feed_rate_t_h_per_m={rate}"),
+        ])
+        .unwrap();
+        s.validate().unwrap();
+        let r = screen_deck::simulate(&s, RunOptions::for_duration(0.4))
+            .unwrap()
+            .completed()
+            .unwrap()
+            .report;
+        eprintln!(
+            "{rate} t/(h·m): fed {:.3} of {:.3} t/h, fines {:?} of {:.3}, box full {:.3} s",
+            r.fed_t_h, r.feed_rate_t_h, r.fed_fine_fraction, r.feed_fine_fraction, r.feed_blocked_s
+        );
+        r
+    };
+    let ok = run(20.0);
+    assert!((ok.fed_t_h / ok.feed_rate_t_h - 1.0).abs() < 0.03);
+    assert!((ok.fed_fine_fraction.unwrap() - ok.feed_fine_fraction).abs() < 0.02);
+    assert!(ok.feed_blocked_s < 0.01);
+    let full = run(200.0);
+    assert!(full.fed_t_h < 0.95 * full.feed_rate_t_h);
+    assert!(full.feed_blocked_s > 0.1);
+    assert!(full.fed_fine_fraction.unwrap() > full.feed_fine_fraction + 0.1);
+}
