@@ -6,6 +6,11 @@
 //! `recordings/<name>/`), each written under a temporary name and renamed when
 //! complete.
 //!
+//! `--identification FILE` (the `identify_fit.json` of `flipflow identify`, read and
+//! checked before anything runs): each panel's k_ez, c_dz at its mean count and the
+//! lumped model with their sum beside the frames' amplitudes ([`crate::panel_load`]),
+//! in the summary, `screen.json` and `panel_load.csv`.
+//!
 //! Like `flipflow run`: the run's size is estimated first, SIGINT and SIGTERM stop it
 //! between two steps (the outputs are written for the part that ran, marked
 //! incomplete, exit 130 / 143), the watchdog's divergence exits with 3, bad input with
