@@ -6,6 +6,11 @@
 //! `recordings/<name>/`), each written under a temporary name and renamed when
 //! complete.
 //!
+//! `--identification FILE` (the `identify_fit.json` of `flipflow identify`, read and
+//! checked before anything runs): each panel's k_ez, c_dz at its mean count and the
+//! lumped model with their sum beside the frames' amplitudes ([`crate::panel_load`]),
+//! in the summary, `screen.json` and `panel_load.csv`.
+//!
 //! Like `flipflow run`: the run's size is estimated first, SIGINT and SIGTERM stop it
 //! between two steps (the outputs are written for the part that ran, marked
 //! incomplete, exit 130 / 143), the watchdog's divergence exits with 3, bad input with
@@ -31,6 +36,8 @@ use crate::cli::progress::Reporter;
 use crate::cli::shard::{self, Manifest};
 use crate::cli::signals;
 use crate::engine::{Divergence, RunOptions};
+use crate::panel::FitFile;
+use crate::panel_load::MachineLoad;
 use crate::plot::{Chart, Series, save_png};
 use crate::record::{Metadata, RUN_END_RECORD_NAME};
 use crate::screen_deck::{ScreenReport, ScreenRun};
@@ -65,6 +72,11 @@ pub struct ScreenArgs {
     /// files from the shards.
     #[arg(long, value_name = "I/N|auto")]
     pub shard: Option<String>,
+    /// The panel identification's fits (`identify_fit.json`, written by `flipflow
+    /// identify`): each panel's k_ez and c_dz at its mean particle count, and the lumped
+    /// model with their sum beside the frames' amplitudes (`panel_load.csv`).
+    #[arg(long, value_name = "FILE")]
+    pub identification: Option<PathBuf>,
     /// Run even beyond the step and CPU-time limits (not the memory and disk ones).
     #[arg(long)]
     pub force: bool,
@@ -96,9 +108,15 @@ struct Summary {
     on_deck: usize,
     lost: usize,
     report: ScreenReport,
+    /// With `--identification`: each panel's element, the lumped model with their sum
+    /// and the frames' amplitudes (`crate::panel_load`).
+    machine_load: Option<MachineLoad>,
     outputs: Vec<PathBuf>,
     #[serde(skip)]
     end_state: crate::engine::RunEnd,
+    /// The world file, for the lumped command line printed.
+    #[serde(skip)]
+    world: String,
 }
 
 /// Particles the deck is expected to hold: the feed's count rate times the time a
@@ -147,12 +165,26 @@ struct StudyRow {
     settled: bool,
     throughput_t_h: f64,
     throughput_t_h_per_m: f64,
+    /// Mass fed over the window, t/h (below the rate set when the feed box was full).
+    fed_t_h: f64,
     undersize_recovery: Option<f64>,
     oversize_contamination: Option<f64>,
     d50_m: Option<f64>,
     ep_m: Option<f64>,
     holdup_kg: f64,
     mean_residence_s: Option<f64>,
+    /// With `--identification`: the lumped element Σ k_ez(n_i) (× copies), N/m.
+    panel_stiffness_n_per_m: Option<f64>,
+    /// Σ c_dz(n_i) (× copies), N·s/m.
+    panel_damping_n_s_per_m: Option<f64>,
+    /// The testbed's x1 and x2 over the window, m.
+    testbed_x1_m: Option<f64>,
+    /// See `testbed_x1_m`.
+    testbed_x2_m: Option<f64>,
+    /// The lumped model's x1 and x2 with that element, m.
+    lumped_x1_m: Option<f64>,
+    /// See `lumped_x1_m`.
+    lumped_x2_m: Option<f64>,
 }
 
 /// Run `flipflow screen`.
@@ -167,6 +199,11 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
     }
     let duration =
         crate::cli::common::checked_duration(args.duration.unwrap_or(base.solver.duration_s))?;
+    // The fit file is read and checked before anything runs or is written.
+    let fit = match &args.identification {
+        Some(p) => Some(FitFile::read(p)?),
+        None => None,
+    };
     // Every value's scenario is built and validated before any run starts.
     let mut variants = Vec::new();
     match &args.vary {
@@ -206,6 +243,9 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
         &[
             format!("{:x}:{}", duration.to_bits(), args.no_record),
             args.vary.clone().unwrap_or_default(),
+            fit.as_ref().map_or(String::new(), |f| {
+                serde_json::to_string(f).unwrap_or_default()
+            }),
         ]
         .into_iter()
         .chain(variants.iter().map(|v| v.scenario.to_ron()))
@@ -309,9 +349,10 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
             Some((p, x)) => dir.join(format!("{p}={x}")),
             None => dir.clone(),
         };
-        let summary = run_one(&args, &v.scenario, &d, duration, stop, &est)?;
+        let summary = run_one(&args, &v.scenario, &d, duration, fit.as_ref(), stop, &est)?;
         if let Some((p, x)) = &v.vary {
             let r = &summary.report;
+            let m = summary.machine_load.as_ref();
             rows.push(StudyRow {
                 path: p.clone(),
                 value: x.clone(),
@@ -319,12 +360,19 @@ pub fn run(args: ScreenArgs) -> anyhow::Result<()> {
                 settled: r.window.settled,
                 throughput_t_h: r.throughput_t_h,
                 throughput_t_h_per_m: r.throughput_t_h_per_m,
+                fed_t_h: r.fed_t_h,
                 undersize_recovery: r.separation.undersize_recovery,
                 oversize_contamination: r.separation.oversize_contamination,
                 d50_m: r.separation.d50_m,
                 ep_m: r.separation.ep_m,
                 holdup_kg: r.holdup_kg,
                 mean_residence_s: r.mean_residence_s,
+                panel_stiffness_n_per_m: m.map(|m| m.stiffness_n_per_m),
+                panel_damping_n_s_per_m: m.map(|m| m.damping_n_s_per_m),
+                testbed_x1_m: m.map(|m| m.testbed.x1_m),
+                testbed_x2_m: m.map(|m| m.testbed.x2_m),
+                lumped_x1_m: m.and_then(|m| m.lumped.as_ref()).map(|l| l.x1_m),
+                lumped_x2_m: m.and_then(|m| m.lumped.as_ref()).map(|l| l.x2_m),
             });
         }
         last_end = summary.end_state.clone();
@@ -448,6 +496,7 @@ fn run_one(
     scenario: &crate::scenario::Scenario,
     dir: &Path,
     duration: f64,
+    fit: Option<&FitFile>,
     stop: &'static std::sync::atomic::AtomicBool,
     est: &crate::budget::Estimate,
 ) -> anyhow::Result<Summary> {
@@ -494,8 +543,24 @@ fn run_one(
         .context("finishing the recording")?;
     let run = ScreenRun::take(&mut tb, scenario, end.clone());
     let simulated_s = done as f64 * dt;
+    let machine_load = match (fit, &args.identification) {
+        (Some(fit), Some(path)) => Some(crate::panel_load::machine_load(
+            scenario,
+            &run.report,
+            &run.trace,
+            duration,
+            fit,
+            &path.display().to_string(),
+        )),
+        _ => None,
+    };
     let mut outputs =
         write_outputs(dir, &run).with_context(|| format!("writing to {}", dir.display()))?;
+    if let Some(m) = &machine_load {
+        let p = dir.join("panel_load.csv");
+        write_panel_load(&p, m).with_context(|| format!("writing {}", p.display()))?;
+        outputs.push(p);
+    }
     if let Some(r) = &recorded {
         outputs.push(r.path.clone());
     }
@@ -522,8 +587,10 @@ fn run_one(
         on_deck: run.on_deck,
         lost: run.lost,
         report: run.report.clone(),
+        machine_load,
         outputs,
         end_state: end,
+        world: args.scenario.world.display().to_string(),
     };
     let json = serde_json::to_string_pretty(&summary).context("serialising screen.json")?;
     crate::output::write_atomic(&json_path, json.as_bytes())
@@ -592,6 +659,21 @@ fn print_summary(s: &Summary) {
         r.oversize_t_h,
         r.undersize_t_h
     );
+    let short = r.fed_t_h < 0.95 * r.feed_rate_t_h;
+    println!(
+        "fed over the window {:.3} t/h ({:.1} % of the rate set{}), {} finer than the cut ({:.1} % set); the feed box had no room for {:.2} s of the run{}",
+        r.fed_t_h,
+        100.0 * r.fed_t_h / r.feed_rate_t_h.max(f64::MIN_POSITIVE),
+        if short { ": SHORT" } else { "" },
+        opt_pct(r.fed_fine_fraction),
+        100.0 * r.feed_fine_fraction,
+        r.feed_blocked_s,
+        if short {
+            "; the figures are of what was fed: enlarge the box (screen.feed_box_length_m, feed_box_height_m) or lower the rate"
+        } else {
+            ""
+        }
+    );
     let sep = &r.separation;
     println!(
         "cut size {:.1} mm: undersize recovery {}, oversize contamination {}; d50 {}, Ep {} (d25 {}, d75 {})",
@@ -631,9 +713,116 @@ fn print_summary(s: &Summary) {
             p.mean_depth_m * 1e3
         );
     }
+    print_machine_load(s);
     for o in &s.outputs {
         println!("wrote {}", o.display());
     }
+}
+
+/// The per-panel load and the machine, or how to get it.
+fn print_machine_load(s: &Summary) {
+    let Some(m) = &s.machine_load else {
+        println!(
+            "per-panel load and the machine: give --identification identify_fit.json (written by `flipflow identify WORLD --particles 0,400,800`)"
+        );
+        return;
+    };
+    println!(
+        "per-panel load ({}, mean count over the window; c_dz = 2 D √(k_ez m), Eq. 16):",
+        m.fit_file
+    );
+    if m.fit_mount_stretch != m.deck_mount_stretch || m.fit_omega_rad_s != m.deck_omega_rad_s {
+        println!(
+            "  note: the fit is of a panel mounted at stretch {} driven at {} rad/s; the deck's panels: {} at {} rad/s",
+            m.fit_mount_stretch, m.fit_omega_rad_s, m.deck_mount_stretch, m.deck_omega_rad_s
+        );
+    }
+    println!("  panel  particles  k_ez N/m       D    m kg  c_dz N·s/m");
+    for p in &m.panels {
+        println!(
+            "  {:>5}  {:>9.1}  {:>8.1}  {:>6.4}  {:>6.3}  {:>10.3}{}",
+            p.panel,
+            p.mean_count,
+            p.stiffness_n_per_m,
+            p.loss_factor,
+            p.mass_kg,
+            p.damping_n_s_per_m,
+            if p.outside_fit {
+                "  (outside the identified counts: extrapolated)"
+            } else {
+                ""
+            }
+        );
+    }
+    println!(
+        "lumped element: {} × Σ = {:.1} N/m, {:.3} N·s/m (flipflow lumped {} --set machine.panel.stiffness_n_per_m={} --set machine.panel.damping_n_s_per_m={} --set solver.duration_s={})",
+        m.copies,
+        m.stiffness_n_per_m,
+        m.damping_n_s_per_m,
+        s.world,
+        m.stiffness_n_per_m,
+        m.damping_n_s_per_m,
+        m.lumped_duration_s
+    );
+    let row = |what: &str, a: &crate::panel_load::FrameAmplitudes| {
+        println!(
+            "  {what:<8} {:>6.2}–{:<6.2} {:>7}  {:>8.3}  {:>8.3}  {:>8.3}  {:>8.3}  {}",
+            a.from_s,
+            a.to_s,
+            a.cycles,
+            a.x1_m * 1e3,
+            a.x2_m * 1e3,
+            a.x1_fundamental_m * 1e3,
+            a.x2_fundamental_m * 1e3,
+            if a.settled { "steady" } else { "NOT steady" }
+        );
+    };
+    println!("  frames   window s       cycles  x1 mm     x2 mm     x1(ω) mm  x2(ω) mm");
+    row("testbed", &m.testbed);
+    match (&m.lumped, &m.lumped_error) {
+        (Some(l), _) => row("lumped", l),
+        (None, e) => println!(
+            "  lumped   not run: {}",
+            e.as_deref().unwrap_or("no element")
+        ),
+    }
+}
+
+/// `panel_load.csv`: per panel the mean count and its element, then the sum.
+fn write_panel_load(path: &Path, m: &MachineLoad) -> anyhow::Result<()> {
+    use crate::output::{commit_csv, csv_writer};
+    let mut w = csv_writer(path)?;
+    w.write_record([
+        "panel",
+        "mean_count",
+        "stiffness_n_per_m",
+        "loss_factor",
+        "mass_kg",
+        "damping_n_s_per_m",
+        "outside_fit",
+    ])?;
+    for p in &m.panels {
+        w.write_record([
+            p.panel.to_string(),
+            format!("{}", p.mean_count),
+            format!("{}", p.stiffness_n_per_m),
+            format!("{}", p.loss_factor),
+            format!("{}", p.mass_kg),
+            format!("{}", p.damping_n_s_per_m),
+            p.outside_fit.to_string(),
+        ])?;
+    }
+    w.write_record([
+        format!("sum x {}", m.copies),
+        String::new(),
+        format!("{}", m.stiffness_n_per_m),
+        String::new(),
+        String::new(),
+        format!("{}", m.damping_n_s_per_m),
+        String::new(),
+    ])?;
+    commit_csv(w)?;
+    Ok(())
 }
 
 /// Write the CSVs and PNGs of `run` under `dir`; the paths written.
