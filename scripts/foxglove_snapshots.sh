@@ -5,8 +5,8 @@
 #   scripts/foxglove_snapshots.sh [--docs] [OUT_DIR]      (default OUT_DIR: target/foxglove-snapshots)
 #
 # Records worlds/frames.ron (2 s), worlds/loaded_screening.ron (1 s), the lumped
-# model of worlds/baseline.ron, worlds/machine_3d.ron (2 s) and `flipflow screen
-# worlds/screen_deck.ron` (1.5 s), opens each with its layout (the loaded one also paused
+# model of worlds/baseline.ron, worlds/machine_3d.ron (2 s), worlds/machine_3d_loaded.ron
+# (0.5 s) and `flipflow screen worlds/screen_deck.ron` (1.5 s), opens each with its layout (the loaded one also paused
 # at 0.50 s and 0.54 s, a seek to the middle with x2 near its largest and its smallest)
 # and writes NAME.png, NAME-panelN.png, NAME-problems.png and NAME.log per shot. Exits 1
 # when the viewer's Problems tab does not say "No problems found" or the page reports an
@@ -73,6 +73,7 @@ rm -rf "$WWW" && mkdir -p "$WWW/vendor" "$WWW/layouts"
 "$FLIPFLOW" run worlds/frames.ron --duration 2 --out "$WWW/frames.mcap" | tail -1
 "$FLIPFLOW" run worlds/loaded_screening.ron --duration 1 --out "$WWW/loaded.mcap" | tail -1
 "$FLIPFLOW" run worlds/machine_3d.ron --duration 2 --out "$WWW/machine3d.mcap" | tail -1
+"$FLIPFLOW" run worlds/machine_3d_loaded.ron --out "$WWW/machine3d_loaded.mcap" | tail -1
 "$FLIPFLOW" screen worlds/screen_deck.ron --duration 1.5 --out "$WWW/screen" | grep 'screen_deck.mcap'
 mv "$WWW/screen/screen_deck.mcap" "$WWW/screen.mcap" && rm -rf "$WWW/screen"
 "$FLIPFLOW" lumped worlds/baseline.ron --out "$WWW/lumped" | grep 'lumped.mcap'
@@ -94,12 +95,13 @@ node "$CACHE/driver/snapshot.mjs" "$WWW" "$OUT" \
   loaded-slack=loaded.mcap,flipflow_loaded,seek=0.54 \
   lumped=lumped.mcap,flipflow_lumped \
   machine3d=machine3d.mcap,flipflow_3d \
+  machine3d-loaded=machine3d_loaded.mcap,flipflow_3d_loaded,seek=0.45 \
   screen=screen.mcap,flipflow_screen,seek=1.4
 status=$?
 set -e
 if [ "$DOCS" = 1 ] && [ "$status" = 0 ]; then
   mkdir -p docs/figures/foxglove
-  for s in testbed loaded-taut lumped machine3d screen; do cp "$OUT/$s.png" docs/figures/foxglove/; done
+  for s in testbed loaded-taut lumped machine3d machine3d-loaded screen; do cp "$OUT/$s.png" docs/figures/foxglove/; done
   # the loaded layout's 3D panel (the first panel) at the two seeks
   cp "$OUT/loaded-taut-panel0.png" docs/figures/foxglove/loaded-taut-3d.png
   cp "$OUT/loaded-slack-panel0.png" docs/figures/foxglove/loaded-slack-3d.png

@@ -40,6 +40,11 @@ fn cases() -> Vec<Case> {
             subject: &["ground", "main_frame", "floating_frame"],
         },
         Case {
+            layout: "flipflow_3d_loaded",
+            recording: || record_testbed("worlds/machine_3d_loaded.ron", Some(30), 300),
+            subject: &["panel", "particles"],
+        },
+        Case {
             layout: "flipflow_screen",
             recording: record_screen,
             subject: &["panel", "deck_walls"],
@@ -126,10 +131,36 @@ struct Scene {
     frames: BTreeSet<String>,
 }
 
-/// A point of the `world` frame in the `display` frame (world y, the deck normal, up:
-/// rotated +90° about x).
-fn display_of(p: &foxglove::messages::Vector3) -> [f64; 3] {
-    [p.x, -p.z, p.y]
+/// The recording's `display → world` transform (rotation, translation): world y, the
+/// deck normal, turned up (+90° about x), after the deck's inclination on the 3D
+/// machine (−α about z). Taken from the first `/tf` message that has it; a recording
+/// without `/tf` (the lumped model's, no scene) gets the plain turn.
+fn display_from_world(bytes: &[u8]) -> (nalgebra::UnitQuaternion<f64>, nalgebra::Vector3<f64>) {
+    for m in mcap::MessageStream::new(bytes).unwrap() {
+        let m = m.unwrap();
+        if m.channel.schema.as_ref().unwrap().name != "foxglove.FrameTransforms" {
+            continue;
+        }
+        for t in FrameTransforms::decode(&m.data[..]).unwrap().transforms {
+            if t.parent_frame_id == "display" && t.child_frame_id == "world" {
+                let q = t.rotation.unwrap();
+                let v = t.translation.unwrap_or_default();
+                return (
+                    nalgebra::UnitQuaternion::from_quaternion(nalgebra::Quaternion::new(
+                        q.w, q.x, q.y, q.z,
+                    )),
+                    nalgebra::Vector3::new(v.x, v.y, v.z),
+                );
+            }
+        }
+    }
+    (
+        nalgebra::UnitQuaternion::from_axis_angle(
+            &nalgebra::Vector3::x_axis(),
+            std::f64::consts::FRAC_PI_2,
+        ),
+        nalgebra::Vector3::zeros(),
+    )
 }
 
 fn scene(bytes: &[u8]) -> Scene {
@@ -137,6 +168,11 @@ fn scene(bytes: &[u8]) -> Scene {
     let mut outline: BTreeMap<String, Vec<[f64; 3]>> = BTreeMap::new();
     let mut frames = BTreeSet::new();
     let mut seen = BTreeSet::new();
+    let (rotation, translation) = display_from_world(bytes);
+    let display_of = |p: &foxglove::messages::Vector3| -> [f64; 3] {
+        let d = rotation * nalgebra::Vector3::new(p.x, p.y, p.z) + translation;
+        [d.x, d.y, d.z]
+    };
     for m in mcap::MessageStream::new(bytes).unwrap() {
         let m = m.unwrap();
         let enc = &m.channel.schema.as_ref().unwrap().name;
