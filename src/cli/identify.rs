@@ -259,17 +259,7 @@ pub fn run(args: IdentifyArgs) -> anyhow::Result<()> {
         rec.damping_n_s_per_m,
         rec.mass_kg,
     );
-    let files = write_outputs(
-        &id,
-        &panel::FitFile::of(
-            &id,
-            &s.particles,
-            &s.name,
-            pc.mount_stretch,
-            cfg.omega_rad_s,
-        ),
-        &dir,
-    )?;
+    let files = write_outputs(&id, &s, (pc.mount_stretch, cfg.omega_rad_s), &dir)?;
     let summary = Summary {
         scenario: &s.name,
         end: id.end.label(),
@@ -612,17 +602,7 @@ pub fn merge(
             connected_mass_kg: d0.connected_mass_kg,
         },
     );
-    let files = write_outputs(
-        &id,
-        &panel::FitFile::of(
-            &id,
-            &s.particles,
-            &s.name,
-            pc.mount_stretch,
-            cfg.omega_rad_s,
-        ),
-        out,
-    )?;
+    let files = write_outputs(&id, &s, (pc.mount_stretch, cfg.omega_rad_s), out)?;
     let rec = id.recommend(d0.recommend_for);
     let result = format!(
         "{}: k_ez(n) = {}; for n = {}: --set machine.panel.stiffness_n_per_m={:.1} --set machine.panel.damping_n_s_per_m={:.2}",
@@ -666,11 +646,15 @@ struct IdentifyCsvRow {
 
 /// Write `identify.csv`, the fits (`identify_fit.json`, [`panel::FitFile`]), the
 /// traces and the figures of `id` into `dir`; the paths written.
+/// Write identify's tables, figures and fit file (`identify_fit.json`, for the rig of
+/// `s` at `(mount_stretch, omega_rad_s)`) into `dir`.
 fn write_outputs(
     id: &Identification,
-    fit: &panel::FitFile,
+    s: &Scenario,
+    (mount_stretch, omega_rad_s): (f64, f64),
     dir: &std::path::Path,
 ) -> anyhow::Result<Vec<String>> {
+    let fit = &panel::FitFile::of(id, &s.particles, &s.name, mount_stretch, omega_rad_s);
     std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
     let mut files = Vec::new();
     let force = match id.force {

@@ -140,15 +140,7 @@ fn sense_3d(deck: &mut DeckState, dt: f64) -> f64 {
     let on_floating = super::frames3d::clamps_b_wrench(world, std::slice::from_ref(chain), o);
     deck.clamp_force_x_n = (fa.x, fb.x);
     if let Some(c) = deck.frames_3d.as_mut() {
-        c.wrenches = super::frames3d::FrameWrenches::from_momenta(
-            &c.before,
-            &after,
-            dt,
-            c.gravity_m_s2,
-            on_floating,
-        );
-        deck.force_main_n = c.wrenches.force_n[0].x;
-        deck.force_floating_n = c.wrenches.force_n[1].x;
+        (deck.force_main_n, deck.force_floating_n) = c.measure(&after, dt, on_floating);
     }
     after.momentum.x
 }

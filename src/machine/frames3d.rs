@@ -321,4 +321,18 @@ impl Frames3dCoupling {
         let states = crate::testbed::systems::frames_3d_states(phys, &self.handles);
         Predicted::new(&states, &self.equilibrium, dt_s)
     }
+
+    /// The step's wrenches from the contents' momenta `after` it (against
+    /// [`before`](Self::before)) and clamp B's reaction `on_floating`; returns their x
+    /// forces on the (main, floating) frame, N.
+    pub(crate) fn measure(
+        &mut self,
+        after: &ContentsMomenta,
+        dt_s: f64,
+        on_floating: (Vector3<f64>, Vector3<f64>),
+    ) -> (f64, f64) {
+        self.wrenches =
+            FrameWrenches::from_momenta(&self.before, after, dt_s, self.gravity_m_s2, on_floating);
+        (self.wrenches.force_n[0].x, self.wrenches.force_n[1].x)
+    }
 }

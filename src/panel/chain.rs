@@ -365,30 +365,28 @@ impl PanelChain {
     /// joint's anchor on the clamp, where rapier applies the link's linear reactions to
     /// both bodies), the whole wrench.
     pub fn anchor_torque_n_m(&self, world: &PhysicsWorld, end: End) -> Vector {
-        let j = match end {
-            End::A => 0,
-            End::B => self.links.len() - 1,
-        };
-        let link = &self.links[j];
-        let Some(joint) = world.impulse_joints.get(link.joint) else {
-            return Vector::ZERO;
-        };
-        let ip = &world.integration_parameters;
-        let scale = ip.num_solver_iterations as f64 / ip.dt;
-        let local = Vector::new(
-            joint.impulses[3],
-            joint.impulses[4],
-            joint.impulses[5] + joint.data.motors[5].impulse,
-        ) * scale;
-        let world_impulse = world.bodies[link.bodies.0].rotation() * local;
-        match end {
-            End::A => world_impulse,
-            End::B => -world_impulse,
-        }
+        self.end_reaction(world, end, |impulses, motors| {
+            Vector::new(impulses[3], impulses[4], impulses[5] + motors[5])
+        })
     }
 
     /// Force the panel exerts on clamp `end` over the last step, N (world frame).
     pub fn anchor_force_n(&self, world: &PhysicsWorld, end: End) -> Vector {
+        self.end_reaction(world, end, |impulses, motors| {
+            Vector::new(impulses[0] + motors[0], impulses[1], impulses[2])
+        })
+    }
+
+    /// The end link's joint reaction on clamp `end` over the last step, in the world
+    /// frame: `pick` takes the joint's six impulses and six motor impulses (the link's
+    /// local axes) to the three of interest; the impulse per step is turned into a
+    /// force (× solver substeps / dt). Zero if the joint is gone.
+    fn end_reaction(
+        &self,
+        world: &PhysicsWorld,
+        end: End,
+        pick: impl Fn(&[f64; 6], &[f64; 6]) -> Vector,
+    ) -> Vector {
         let j = match end {
             End::A => 0,
             End::B => self.links.len() - 1,
@@ -399,12 +397,10 @@ impl PanelChain {
         };
         let ip = &world.integration_parameters;
         let scale = ip.num_solver_iterations as f64 / ip.dt;
-        let local = Vector::new(
-            joint.impulses[0] + joint.data.motors[0].impulse,
-            joint.impulses[1],
-            joint.impulses[2],
-        ) * scale;
-        let world_impulse = world.bodies[link.bodies.0].rotation() * local;
+        let impulses: [f64; 6] = std::array::from_fn(|k| joint.impulses[k]);
+        let motors: [f64; 6] = std::array::from_fn(|k| joint.data.motors[k].impulse);
+        let world_impulse =
+            world.bodies[link.bodies.0].rotation() * (pick(&impulses, &motors) * scale);
         // The stored impulse is the one applied to body 1 (checked by the stretch test).
         match end {
             End::A => world_impulse,

@@ -189,15 +189,7 @@ pub(super) fn sense(
         let now = deck.contents_momenta(o);
         let on_floating = crate::machine::frames3d::clamps_b_wrench(&deck.world, &deck.chains, o);
         if let Some(c) = deck.frames_3d.as_mut() {
-            c.wrenches = crate::machine::frames3d::FrameWrenches::from_momenta(
-                &c.before,
-                &now,
-                dt,
-                c.gravity_m_s2,
-                on_floating,
-            );
-            deck.force_main_n = c.wrenches.force_n[0].x;
-            deck.force_floating_n = c.wrenches.force_n[1].x;
+            (deck.force_main_n, deck.force_floating_n) = c.measure(&now, dt, on_floating);
         }
         (now.momentum.x, on_floating.0.x)
     } else {
