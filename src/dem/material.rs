@@ -221,6 +221,18 @@ impl PhysicsHooks for PairwiseMaterials {
     }
 }
 
+/// Step `world` once, with the pairwise materials' contact hooks when the world needs
+/// them (`hooks` is `Some`; see [`PairwiseMode`]), else the plain step.
+pub fn step_world(
+    world: &mut rapier3d_f64::prelude::PhysicsWorld,
+    hooks: Option<&PairwiseMaterials>,
+) {
+    match hooks {
+        Some(h) => world.step_with_events(h, &()),
+        None => world.step(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -58,7 +58,9 @@ pub use aperture::{
 pub use bed::ParticleBed;
 pub use bench::bench_figures;
 pub use error::DemError;
-pub use material::{MaterialTable, MaterialTag, PairwiseMaterials, PairwiseMode, TAG_COUNT};
+pub use material::{
+    MaterialTable, MaterialTag, PairwiseMaterials, PairwiseMode, TAG_COUNT, step_world,
+};
 pub use observables::{BedObservables, bed_observables};
 pub use params::{
     DEFAULT_MAX_SPEED_M_S, DEFAULT_SOLVER_SUBSTEPS, MAX_SUBSTEP_CONTACT_PERIODS,

@@ -55,10 +55,7 @@ impl Slab {
     fn step(&mut self, deck_y_m: f64) {
         self.world.bodies[self.deck]
             .set_next_kinematic_translation(Vector::new(0.0, deck_y_m, 0.0));
-        match &self.hooks {
-            Some(h) => self.world.step_with_events(h, &()),
-            None => self.world.step(),
-        }
+        super::step_world(&mut self.world, self.hooks.as_ref());
     }
 }
 

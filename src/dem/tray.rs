@@ -301,10 +301,7 @@ impl Tray {
         let y = self.deck_y_m(self.time_s());
         for _ in 0..(duration_s / dt_s).ceil() as u64 {
             self.world.bodies[self.deck].set_next_kinematic_translation(Vector::new(0.0, y, 0.0));
-            match &self.hooks {
-                Some(h) => self.world.step_with_events(h, &()),
-                None => self.world.step(),
-            }
+            super::step_world(&mut self.world, self.hooks.as_ref());
         }
         self.world.integration_parameters.dt = run_dt;
         self.bed
@@ -328,10 +325,7 @@ impl Tray {
         let t_next = (self.step + 1) as f64 * self.config.dt_s;
         let y = self.deck_y_m(t_next);
         self.world.bodies[self.deck].set_next_kinematic_translation(Vector::new(0.0, y, 0.0));
-        match &self.hooks {
-            Some(h) => self.world.step_with_events(h, &()),
-            None => self.world.step(),
-        }
+        super::step_world(&mut self.world, self.hooks.as_ref());
         self.step += 1;
         let bottom = y - self.config.thickness_m;
         for (i, &h) in self.bed.bodies.iter().enumerate() {

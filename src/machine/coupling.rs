@@ -65,10 +65,7 @@ pub(super) fn deck_frame_forces(
 /// Advance the deck's world by one step (from t_n to t_{n+1}, like the frames').
 pub(super) fn deck_step(mut deck: ResMut<DeckState>) {
     let deck = &mut *deck;
-    match &deck.hooks {
-        Some(h) => deck.world.step_with_events(h, &()),
-        None => deck.world.step(),
-    }
+    crate::dem::step_world(&mut deck.world, deck.hooks.as_ref());
 }
 
 /// Move clamps and walls with the frames, advance the panel's tension laws, and note
@@ -98,11 +95,6 @@ pub(super) fn deck_drive(
         .chain
         .set_anchor_offset(world, End::B, Vector::X * x_float);
     deck.deck.set_walls_offset(world, Vector::X * x_main);
-    for s in &deck.deck.chain.segments {
-        let b = &mut world.bodies[*s];
-        b.reset_forces(false);
-        b.reset_torques(false);
-    }
     deck.deck.chain.pre_step(world);
     deck.momentum_before = contents_momentum_x(deck);
 }

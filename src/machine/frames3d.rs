@@ -195,11 +195,6 @@ pub(crate) fn drive_chains(
         let (rest_a, rest_b) = (chain.anchor_rest_m(End::A), chain.anchor_rest_m(End::B));
         chain.set_anchor_pose(world, End::A, pred.pose(0, rest_a));
         chain.set_anchor_pose(world, End::B, pred.pose(1, rest_b));
-        for s in &chain.segments {
-            let b = &mut world.bodies[*s];
-            b.reset_forces(false);
-            b.reset_torques(false);
-        }
         chain.pre_step(world);
     }
     world.bodies[walls].set_next_kinematic_position(pred.pose(0, walls_rest_m));

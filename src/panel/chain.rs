@@ -265,8 +265,15 @@ impl PanelChain {
 
     /// Advance every link's tension law to the current state, solve the chain's
     /// end-of-step tensions and set each link's axial motor to apply its tension; call
-    /// once before each `world.step()`, after moving the clamps.
+    /// once before each `world.step()`, after moving the clamps. Clears any force and
+    /// torque left on the segments first (the chain acts through its joints' motors
+    /// only, and rapier keeps user forces from one step to the next).
     pub fn pre_step(&mut self, world: &mut PhysicsWorld) {
+        for s in &self.segments {
+            let b = &mut world.bodies[*s];
+            b.reset_forces(false);
+            b.reset_torques(false);
+        }
         let dt = world.integration_parameters.dt;
         let n = self.segments.len();
         let mut tension = Vec::with_capacity(n + 1);

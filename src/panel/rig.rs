@@ -184,17 +184,9 @@ impl IdentificationRig {
     /// One step with clamp B at offset `x_b_m` at its end.
     pub fn step(&mut self, x_b_m: f64) {
         let chain = &mut self.deck.chain;
-        for s in &chain.segments {
-            let b = &mut self.world.bodies[*s];
-            b.reset_forces(false);
-            b.reset_torques(false);
-        }
         chain.set_anchor_offset(&mut self.world, End::B, Vector::X * x_b_m);
         chain.pre_step(&mut self.world);
-        match &self.hooks {
-            Some(h) => self.world.step_with_events(h, &()),
-            None => self.world.step(),
-        }
+        crate::dem::step_world(&mut self.world, self.hooks.as_ref());
     }
 
     /// Run the settle phase and return the mean vertical force the panel puts on both

@@ -146,11 +146,6 @@ pub(super) fn drive(
     for chain in &mut deck.chains {
         chain.set_anchor_offset(world, End::A, Vector::X * x_main);
         chain.set_anchor_offset(world, End::B, Vector::X * x_float);
-        for s in &chain.segments {
-            let b = &mut world.bodies[*s];
-            b.reset_forces(false);
-            b.reset_torques(false);
-        }
         chain.pre_step(world);
     }
     let origin = deck.geometry.origins_m[0];
@@ -169,10 +164,7 @@ pub(super) fn drive(
 /// Advance the deck's world by one step.
 pub(super) fn step_deck(mut deck: ResMut<ScreenDeckState>) {
     let deck = &mut *deck;
-    match &deck.hooks {
-        Some(h) => deck.world.step_with_events(h, &()),
-        None => deck.world.step(),
-    }
+    crate::dem::step_world(&mut deck.world, deck.hooks.as_ref());
 }
 
 /// Measure the deck's forces on the frames after the step — Σ of the clamps B on the
