@@ -35,4 +35,5 @@ pub mod special;
 pub mod spring;
 pub mod testbed;
 pub mod trace;
+pub mod trace_files;
 pub mod watchdog;

@@ -105,7 +105,7 @@ impl AtomicFile {
         w.flush()?;
         let file = w.into_inner().map_err(|e| e.into_error())?;
         drop(file);
-        fs::rename(&self.tmp, &self.dest)
+        move_into_place(&self.tmp, &self.dest)
     }
 }
 
@@ -137,9 +137,24 @@ pub fn write_atomic(dest: &Path, bytes: &[u8]) -> io::Result<()> {
     f.commit()
 }
 
+/// Rename the finished temporary file `tmp` to `dest`, removing an older `dest` first.
+///
+/// Removing first is what keeps replacing an output cheap: ext4 (`auto_da_alloc`, the
+/// default) starts writing a file back to disk at once when a rename replaces another
+/// file, which cost `flipflow lumped` about as much CPU as drawing a figure. A reader
+/// meanwhile sees the old file, no file, or the new one, as the module docs promise.
+pub fn move_into_place(tmp: &Path, dest: &Path) -> io::Result<()> {
+    match fs::remove_file(dest) {
+        Ok(()) => {}
+        Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+        Err(e) => return Err(e),
+    }
+    fs::rename(tmp, dest)
+}
+
 /// Run `render` on a temporary path beside `dest` and rename it into place when it
 /// succeeds; remove the temporary file when it fails. For writers that insist on
-/// opening the path themselves (plotters' bitmap backend, the MCAP writer).
+/// opening the path themselves (the PNG encoder, the MCAP writer).
 pub fn with_temp_path<T, E>(dest: &Path, render: impl FnOnce(&Path) -> Result<T, E>) -> Result<T, E>
 where
     E: From<io::Error>,
@@ -148,7 +163,7 @@ where
     let tmp = temp_path_for(dest);
     match render(&tmp) {
         Ok(v) => {
-            fs::rename(&tmp, dest)?;
+            move_into_place(&tmp, dest)?;
             Ok(v)
         }
         Err(e) => {

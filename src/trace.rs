@@ -8,6 +8,39 @@ use std::path::Path;
 
 use crate::output::{commit_csv, csv_writer};
 
+/// A trace's CSV written row by row (what [`Trace::write_csv`] writes, for a caller
+/// that has the rows one at a time): under a temporary name until
+/// [`commit`](Self::commit); dropped uncommitted, it leaves no file.
+pub struct TraceCsv {
+    w: csv::Writer<crate::output::AtomicFile>,
+    row: Vec<f64>,
+}
+
+impl TraceCsv {
+    /// Start the file at `path` with the header `time_s,<names>`.
+    pub fn create(path: &Path, names: &[&str]) -> std::io::Result<Self> {
+        let mut w = csv_writer(path)?;
+        w.write_record(std::iter::once("time_s").chain(names.iter().copied()))?;
+        Ok(Self {
+            w,
+            row: Vec::with_capacity(names.len() + 1),
+        })
+    }
+
+    /// One sample: its time and one value per channel.
+    pub fn row(&mut self, t_s: f64, values: &[f64]) -> std::io::Result<()> {
+        self.row.clear();
+        self.row.push(t_s);
+        self.row.extend_from_slice(values);
+        Ok(self.w.serialize(self.row.as_slice())?)
+    }
+
+    /// Flush and rename the file into place.
+    pub fn commit(self) -> std::io::Result<()> {
+        commit_csv(self.w)
+    }
+}
+
 /// One named channel of a [`Trace`].
 #[derive(Debug, Clone, PartialEq)]
 pub struct Channel {
@@ -121,19 +154,16 @@ impl Trace {
     /// row per sample with every float in its shortest round-trip form (see
     /// [`crate::output`]), so [`Trace::read_csv`] gives back the same bits.
     pub fn write_csv(&self, path: &Path) -> std::io::Result<()> {
-        let mut w = csv_writer(path)?;
-        w.write_record(
-            std::iter::once("time_s").chain(self.channels.iter().map(|c| c.name.as_str())),
-        )?;
-        let mut row = vec![0.0; self.channels.len() + 1];
+        let names: Vec<&str> = self.channels.iter().map(|c| c.name.as_str()).collect();
+        let mut w = TraceCsv::create(path, &names)?;
+        let mut row = vec![0.0; self.channels.len()];
         for (i, &t) in self.time_s.iter().enumerate() {
-            row[0] = t;
-            for (r, c) in row[1..].iter_mut().zip(&self.channels) {
+            for (r, c) in row.iter_mut().zip(&self.channels) {
                 *r = c.values[i];
             }
-            w.serialize(row.as_slice())?;
+            w.row(t, &row)?;
         }
-        commit_csv(w)
+        w.commit()
     }
 
     /// Read a CSV written by [`Trace::write_csv`]. The file holds no units (the channel

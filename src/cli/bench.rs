@@ -25,7 +25,11 @@ type Group = (&'static str, fn() -> anyhow::Result<Vec<Figure>>);
 /// Run the command.
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     let groups: Vec<Group> = vec![
-        ("lumped", crate::lumped::bench::figures),
+        ("lumped", || {
+            let mut f = crate::lumped::bench::figures()?;
+            f.extend(super::lumped::process_figures()?);
+            Ok(f)
+        }),
         ("material", || Ok(crate::material::bench_figures())),
         ("testbed", || Ok(crate::testbed::bench_figures())),
         ("optimize", || Ok(crate::optimize::bench_figures())),

@@ -7,6 +7,10 @@
 //! run-end record and the summary say `complete: false`) and the command exits with
 //! 130 / 143; a run the divergence watchdog stops is written the same way and exits
 //! with 3.
+//!
+//! The trace CSV and MCAP are written on a second thread while the run steps
+//! ([`crate::trace_files`]); the two PNGs are drawn after it, on two threads, while
+//! that thread finishes. A failed run leaves none of the four files.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -21,8 +25,8 @@ use super::signals;
 use crate::engine::{Detail, Divergence, RunEnd, RunOptions};
 use crate::lumped::{self, LumpedRun};
 use crate::plot::{Chart, Series, save_png, save_png_grid};
-use crate::record::{Metadata, RUN_END_RECORD_NAME, write_trace_mcap_with_end};
-use crate::scenario::Scenario;
+use crate::record::{Metadata, RUN_END_RECORD_NAME};
+use crate::trace_files::TraceFiles;
 
 /// Arguments of `flipflow lumped`.
 #[derive(Debug, Args)]
@@ -83,7 +87,8 @@ struct Summary<'a> {
     file_samples: usize,
     /// Wall time of the simulation (with its steady-state analysis), s.
     simulation_s: f64,
-    /// Wall time of writing the files, s (0 with `--no-files`).
+    /// Wall time from the end of the simulation until every file is in place, s (0
+    /// with `--no-files`; the trace CSV and MCAP are written while the run steps).
     outputs_s: f64,
 }
 
@@ -108,11 +113,31 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
     let progress = Reporter::steps("lumped", estimate.steps_per_run, dt);
     progress.announce(&estimate);
     let mut observe = |p: &crate::engine::Progress| progress.set(p.step);
-    let run = lumped::simulate(
+    let paths = OutputPaths::in_dir(&dir);
+    // The trace files are written on another thread while the run steps.
+    let mut trace_files = if args.no_files {
+        None
+    } else {
+        let meta = Metadata::new("lumped", &s.to_ron(), s.seed, s.dt_s());
+        Some(TraceFiles::start(
+            &paths.csv,
+            &paths.mcap,
+            &meta,
+            &crate::channels::ALL,
+            every,
+        )?)
+    };
+    let mut on_row = |t: f64, row: &[f64]| {
+        if let Some(f) = trace_files.as_mut() {
+            f.row(t, row);
+        }
+    };
+    let run = lumped::simulate_with_rows(
         &s,
         RunOptions::default()
             .with_stop(stop)
             .with_observer(&mut observe),
+        &mut on_row,
     );
     progress.finish();
     let run = run.with_context(|| format!("{}: lumped simulation", s.origin()))?;
@@ -120,8 +145,14 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
     let simulation_s = started.elapsed().as_secs_f64();
     let started = Instant::now();
     let mut files = Vec::new();
-    if !args.no_files {
-        files = write_outputs(&s, &run, every, &dir)?;
+    let mut file_samples = 0;
+    if let Some(trace_files) = trace_files {
+        file_samples = write_outputs(&run, every, &paths, trace_files)?;
+        files = paths
+            .all()
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect();
     }
     let outputs_s = started.elapsed().as_secs_f64();
     let st = &run.steady;
@@ -148,7 +179,7 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
         complexity: st.motion.complexity,
         files,
         file_every_steps: every,
-        file_samples: crate::trace::Trace::decimated_len(run.trace.len(), every),
+        file_samples,
         simulation_s,
         outputs_s,
     };
@@ -216,39 +247,48 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
     ending::conclude(&run.end, &what, simulated_s)
 }
 
-/// Trace CSV and MCAP (topic `/trace`, one field per channel), time response and phase
-/// portrait PNGs, from every `every`-th step and the last (the Poincaré section is
-/// the analysis's own, from every step). The four files are independent, so they are
-/// written on parallel threads (each through its own temporary file); the first error
-/// is returned.
+/// The four files of a run.
+struct OutputPaths {
+    csv: PathBuf,
+    mcap: PathBuf,
+    response: PathBuf,
+    phase: PathBuf,
+}
+
+impl OutputPaths {
+    fn in_dir(dir: &Path) -> Self {
+        Self {
+            csv: dir.join("lumped.csv"),
+            mcap: dir.join("lumped.mcap"),
+            response: dir.join("time_response.png"),
+            phase: dir.join("phase_x2.png"),
+        }
+    }
+
+    fn all(&self) -> [&Path; 4] {
+        [&self.csv, &self.mcap, &self.response, &self.phase]
+    }
+}
+
+/// Finish the trace CSV and MCAP (topic `/trace`, one field per channel; written
+/// while the run stepped, every `every`-th step and the last) and draw the time
+/// response and phase portrait PNGs from the same steps (the Poincaré section is the
+/// analysis's own, from every step). The two figures are drawn on parallel threads
+/// while the trace files are finished; each file goes through its own temporary
+/// file, and the first error is returned. Returns the samples in the trace files.
 fn write_outputs(
-    s: &Scenario,
     run: &LumpedRun,
     every: usize,
-    dir: &Path,
-) -> anyhow::Result<Vec<String>> {
+    paths: &OutputPaths,
+    trace_files: TraceFiles,
+) -> anyhow::Result<usize> {
+    let steps = run.trace.len().saturating_sub(1) as u64;
+    let simulated_s = run.trace.time_s.last().copied().unwrap_or(0.0);
+    let end = (
+        RUN_END_RECORD_NAME,
+        ending::run_end_metadata(&run.end, steps, simulated_s),
+    );
     let trace = run.trace.decimated(every);
-    let csv = dir.join("lumped.csv");
-    let mcap = dir.join("lumped.mcap");
-    let response = dir.join("time_response.png");
-    let phase = dir.join("phase_x2.png");
-    let write_csv = || {
-        trace
-            .write_csv(&csv)
-            .with_context(|| format!("writing {}", csv.display()))
-    };
-    let write_mcap = || {
-        let meta = Metadata::new("lumped", &s.to_ron(), s.seed, s.dt_s());
-        let steps = run.trace.len().saturating_sub(1) as u64;
-        let simulated_s = run.trace.time_s.last().copied().unwrap_or(0.0);
-        let end = (
-            RUN_END_RECORD_NAME,
-            ending::run_end_metadata(&run.end, steps, simulated_s),
-        );
-        write_trace_mcap_with_end(&trace, &mcap, &meta, Some(end))
-            .map(|_| ())
-            .with_context(|| format!("writing {}", mcap.display()))
-    };
     let write_response = || -> anyhow::Result<()> {
         let t = &trace.time_s;
         let mm = |name: &str| -> Vec<(f64, f64)> {
@@ -267,10 +307,10 @@ fn write_outputs(
                 .with(Series::line("", mm("x2_m"))),
             ],
             1,
-            &response,
+            &paths.response,
             (1000, 360),
         )
-        .with_context(|| format!("writing {}", response.display()))
+        .with_context(|| format!("writing {}", paths.response.display()))
     };
     let write_phase = || -> anyhow::Result<()> {
         let (points, poincare) = super::common::steady_phase_portrait(run, every);
@@ -286,25 +326,89 @@ fn write_outputs(
             .with_padded_x()
             .with(Series::line("trajectory", points))
             .with(Series::points("Poincaré section", poincare)),
-            &phase,
+            &paths.phase,
             (700, 600),
         )
-        .with_context(|| format!("writing {}", phase.display()))
+        .with_context(|| format!("writing {}", paths.phase.display()))
     };
-    let (a, b, c, d) = std::thread::scope(|scope| {
-        let a = scope.spawn(write_csv);
-        let b = scope.spawn(write_mcap);
-        let c = scope.spawn(write_response);
-        let d = write_phase();
+    let (samples, response, phase) = std::thread::scope(|scope| {
+        let response = scope.spawn(write_response);
+        let phase = scope.spawn(write_phase);
+        let samples = trace_files.finish(Some(end));
         let join = |h: std::thread::ScopedJoinHandle<'_, anyhow::Result<()>>| {
             h.join()
                 .unwrap_or_else(|_| Err(anyhow::anyhow!("an output thread panicked")))
         };
-        (join(a), join(b), join(c), d)
+        (samples, join(response), join(phase))
     });
-    a.and(b).and(c).and(d)?;
-    Ok([csv, mcap, response, phase]
-        .iter()
-        .map(|p| p.display().to_string())
-        .collect())
+    response.and(phase)?;
+    samples
+}
+
+/// `flipflow bench`'s figures of this command as a whole process: `flipflow lumped`
+/// on the baseline world (`worlds/baseline.ron` if the working directory has it, else
+/// the built-in default, which is the same machine), writing its four files into a
+/// temporary folder, 21 runs after one warm-up; the medians of the process's wall
+/// time and of the simulation time it reports, and their ratio.
+pub fn process_figures() -> anyhow::Result<Vec<crate::bench::Figure>> {
+    use crate::bench::Figure;
+    let exe = std::env::current_exe().context("locating the flipflow executable")?;
+    let dir = std::env::temp_dir().join(format!("flipflow-bench-lumped-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).with_context(|| format!("creating {}", dir.display()))?;
+    let world = Path::new("worlds/baseline.ron");
+    let world = if world.is_file() {
+        world.to_path_buf()
+    } else {
+        let w = dir.join("baseline.ron");
+        crate::output::write_atomic(&w, crate::scenario::Scenario::default().to_ron().as_bytes())?;
+        w
+    };
+    let out = dir.join("out");
+    let mut whole = Vec::new();
+    let mut sim = Vec::new();
+    for k in 0..22 {
+        let t = Instant::now();
+        let o = std::process::Command::new(&exe)
+            .arg("lumped")
+            .arg(&world)
+            .arg("--json")
+            .arg("--out")
+            .arg(&out)
+            .stderr(std::process::Stdio::null())
+            .output()
+            .with_context(|| format!("running {}", exe.display()))?;
+        let wall = t.elapsed().as_secs_f64();
+        anyhow::ensure!(
+            o.status.success(),
+            "flipflow lumped {} failed",
+            world.display()
+        );
+        let j: serde_json::Value =
+            serde_json::from_slice(&o.stdout).context("reading its JSON summary")?;
+        if k > 0 {
+            whole.push(wall);
+            sim.push(j["simulation_s"].as_f64().unwrap_or(f64::NAN));
+        }
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        v[v.len() / 2]
+    };
+    let (w, s) = (median(&mut whole), median(&mut sim));
+    Ok(vec![
+        Figure::new(
+            "lumped: `flipflow lumped` baseline, whole process",
+            w * 1e3,
+            "ms",
+            "",
+        ),
+        Figure::new("lumped: same, its simulation_s", s * 1e3, "ms", ""),
+        Figure::new(
+            "lumped: same, whole process / simulation",
+            w / s,
+            "×",
+            "<= 2",
+        ),
+    ])
 }

@@ -77,7 +77,18 @@ impl LumpedRun {
 /// Simulate a validated scenario under `options` (duration, stop flag, observer, trace
 /// detail). A run the watchdog stops ends with [`RunEnd::Diverged`] and the trace up
 /// to the last good step (see [`LumpedRun::completed`]).
-pub fn simulate(s: &Scenario, mut options: RunOptions) -> Result<LumpedRun, LumpedError> {
+pub fn simulate(s: &Scenario, options: RunOptions) -> Result<LumpedRun, LumpedError> {
+    simulate_with_rows(s, options, &mut |_, _| {})
+}
+
+/// [`simulate`], handing every row of the trace to `on_row` (time, then one value per
+/// channel) as it is recorded, so a caller can write it while the run goes on (see
+/// [`crate::trace_files`]).
+pub fn simulate_with_rows(
+    s: &Scenario,
+    mut options: RunOptions,
+    on_row: &mut dyn FnMut(f64, &[f64]),
+) -> Result<LumpedRun, LumpedError> {
     let detail = options.detail;
     let mut model = LumpedModel::new(s)?;
     let dt = model.dt_s();
@@ -105,6 +116,7 @@ pub fn simulate(s: &Scenario, mut options: RunOptions) -> Result<LumpedRun, Lump
             ]);
         }
         trace.push(st.t_s, &row);
+        on_row(st.t_s, &row);
     };
     record(&model, &mut trace);
     let mut end = RunEnd::Completed;

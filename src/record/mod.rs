@@ -42,5 +42,6 @@ pub use recorder::{
 pub use scalar_schema::{PACKAGE, ScalarSchema, fields_of_descriptor_set, is_identifier};
 pub use time::{NS_PER_S, foxglove_timestamp, sim_time_ns};
 pub use trace_mcap::{
-    TRACE_MESSAGE, TRACE_TOPIC, read_trace_mcap, write_trace_mcap, write_trace_mcap_with_end,
+    TRACE_MESSAGE, TRACE_TOPIC, TraceMcap, read_trace_mcap, write_trace_mcap,
+    write_trace_mcap_with_end,
 };

@@ -309,7 +309,7 @@ impl McapRecorder {
         buffered.flush().map_err(io)?;
         let file = buffered.into_inner().map_err(|e| io(e.into_error()))?;
         drop(file);
-        fs::rename(&self.tmp, &self.dest).map_err(io)?;
+        crate::output::move_into_place(&self.tmp, &self.dest).map_err(io)?;
         Ok(RecordingSummary {
             path: self.dest.clone(),
             message_count: self.message_count,

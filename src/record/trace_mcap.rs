@@ -37,24 +37,59 @@ pub fn write_trace_mcap_with_end(
     meta: &Metadata,
     end: Option<(&str, std::collections::BTreeMap<String, String>)>,
 ) -> Result<RecordingSummary, RecordError> {
-    let mut rec = McapRecorder::create_with(path, meta, ChunkCompression::None)?;
     let fields: Vec<(&str, &str)> = trace
         .channels
         .iter()
         .map(|c| (c.name.as_str(), c.unit.as_str()))
         .collect();
-    let mut topics = TraceTopics::add(&mut rec, TRACE_MESSAGE, &fields)?;
+    let mut w = TraceMcap::create(path, meta, &fields)?;
     let mut row = vec![0.0; trace.channels.len()];
     for (i, &t) in trace.time_s.iter().enumerate() {
         for (r, c) in row.iter_mut().zip(&trace.channels) {
             *r = c.values[i];
         }
-        topics.log(&mut rec, t, &row)?;
+        w.row(t, &row)?;
     }
-    if let Some((name, map)) = end {
-        rec.write_metadata(name, map)?;
+    w.finish(end)
+}
+
+/// A trace's MCAP written sample by sample (what [`write_trace_mcap_with_end`]
+/// writes, for a caller that has the samples one at a time): stored chunks, under a
+/// temporary name until [`finish`](Self::finish); dropped unfinished, it leaves no
+/// file.
+pub struct TraceMcap {
+    rec: McapRecorder,
+    topics: TraceTopics,
+}
+
+impl TraceMcap {
+    /// Start the recording at `path` with the `(name, unit)` fields of the trace.
+    pub fn create(
+        path: &Path,
+        meta: &Metadata,
+        fields: &[(&str, &str)],
+    ) -> Result<Self, RecordError> {
+        let mut rec = McapRecorder::create_with(path, meta, ChunkCompression::None)?;
+        let topics = TraceTopics::add(&mut rec, TRACE_MESSAGE, fields)?;
+        Ok(Self { rec, topics })
     }
-    rec.finish()
+
+    /// One sample at simulation time `t_s`, one value per field.
+    pub fn row(&mut self, t_s: f64, values: &[f64]) -> Result<(), RecordError> {
+        self.topics.log(&mut self.rec, t_s, values)
+    }
+
+    /// Write the `end` metadata record (how the run ended), if any, then the summary,
+    /// and rename the file into place.
+    pub fn finish(
+        mut self,
+        end: Option<(&str, std::collections::BTreeMap<String, String>)>,
+    ) -> Result<RecordingSummary, RecordError> {
+        if let Some((name, map)) = end {
+            self.rec.write_metadata(name, map)?;
+        }
+        self.rec.finish()
+    }
 }
 
 /// Read the [`TRACE_TOPIC`] channel of an MCAP file back into a [`Trace`] (times in

@@ -2,27 +2,40 @@
 //! responses, fitted curves, hysteresis loops, Pareto fronts.
 //!
 //! One small description type, [`Chart`], drawn by [`save_png`] (one chart) or
-//! [`save_png_grid`] (several panels in one image). Text uses the DejaVu Sans font
-//! shipped in `assets/fonts/`, so no system font lookup is needed. Files are written
-//! atomically (see [`crate::output`]).
+//! [`save_png_grid`] (several panels in one image). Files are written atomically (see
+//! [`crate::output`]).
+//!
+//! The drawing is our own, on an indexed-colour [`Canvas`] (a byte per pixel naming
+//! one of a fixed palette: white, 15 greys for anti-aliased text, two grid greys,
+//! eight series colours), encoded as an 8-bit palette PNG: a third of the bytes of
+//! RGB to draw and compress, and about 4× less time than a general plotting crate
+//! took for the same charts (`flipflow lumped`'s time response: 1.3 against 7.4 ms,
+//! 51 against 776 KB). Lines are 2 px wide and not anti-aliased; markers are discs of
+//! radius 3 px. Ticks fall on 1, 2 or 5 × 10ᵏ (`plot/ticks.rs`). Text uses the DejaVu
+//! Sans font shipped in `assets/fonts/`, rasterised once per glyph and size by
+//! `ab_glyph` (`plot/text.rs`), so no system font lookup is needed.
 //!
 //! Cost: a trace of 10⁵ samples is far more points than a chart has pixels. A line
 //! whose x only grows (a time history) is drawn through the first, lowest, highest and
 //! last point of each pixel column ([`column_envelope`], the M4 reduction of Jugel et
 //! al.: the same pixels as the full line); any other line through the points that move
-//! at least [`MIN_SEGMENT_PX`] from the last one drawn ([`thin_to_pixels`]). The image
-//! is encoded with the `png` crate's fast compression.
+//! at least [`MIN_SEGMENT_PX`] from the last one drawn ([`thin_to_pixels`]).
 //!
 //! ## References
 //! - Jugel, U., Jerzak, Z., Hackenbroich, G., Markl, V., M4: a visualization-oriented
 //!   time series data aggregation, Proc. VLDB Endowment 7 (2014) 797.
 
+mod canvas;
+mod text;
+mod ticks;
+
 use std::io::Write;
 use std::path::Path;
-use std::sync::Once;
 
-use plotters::prelude::*;
-use plotters::style::{FontStyle, register_font};
+pub use canvas::Canvas;
+use canvas::{BLACK, MAJOR_GRID, MINOR_GRID, Rect, WHITE};
+use text::{Align, Typesetter};
+use ticks::Ticks;
 
 /// How a series is drawn.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -119,26 +132,14 @@ pub enum PlotError {
     Draw(String),
 }
 
-static FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
-static FONT_ONCE: Once = Once::new();
-
-fn ensure_font() {
-    FONT_ONCE.call_once(|| {
-        // The embedded font is valid; a failure here would be a build problem.
-        let _ = register_font("sans-serif", FontStyle::Normal, FONT);
-    });
-}
-
-const PALETTE: [RGBColor; 8] = [
-    RGBColor(31, 119, 180),
-    RGBColor(214, 39, 40),
-    RGBColor(44, 160, 44),
-    RGBColor(255, 127, 14),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(23, 190, 207),
-];
+/// Panel layout, px: outer margin, the caption's line, the areas of the tick labels
+/// and axis descriptions below and left of the plot.
+const MARGIN: i32 = 12;
+const CAPTION_PX: f32 = 22.0;
+const LABEL_PX: f32 = 14.0;
+const X_LABEL_AREA: i32 = 42;
+const Y_LABEL_AREA: i32 = 70;
+const TICK_PX: i32 = 5;
 
 fn bounds(chart: &Chart) -> ((f64, f64), (f64, f64)) {
     let mut xr = (f64::INFINITY, f64::NEG_INFINITY);
@@ -162,77 +163,207 @@ fn bounds(chart: &Chart) -> ((f64, f64), (f64, f64)) {
     (pad(xr, if chart.pad_x { 0.05 } else { 0.0 }), pad(yr, 0.05))
 }
 
-fn draw<DB: DrawingBackend>(
-    area: &DrawingArea<DB, plotters::coord::Shift>,
-    chart: &Chart,
-) -> Result<(), String>
-where
-    DB::ErrorType: 'static,
-{
+/// Chart units to pixel centres of the plot rectangle.
+struct Mapping {
+    plot: Rect,
+    x0: f64,
+    y1: f64,
+    sx: f64,
+    sy: f64,
+}
+
+impl Mapping {
+    fn new(plot: Rect, (x0, x1): (f64, f64), (y0, y1): (f64, f64)) -> Self {
+        Self {
+            plot,
+            x0,
+            y1,
+            sx: (plot.width() - 1).max(1) as f64 / (x1 - x0),
+            sy: (plot.height() - 1).max(1) as f64 / (y1 - y0),
+        }
+    }
+    fn x(&self, x: f64) -> i32 {
+        self.plot.x0 + ((x - self.x0) * self.sx).round().clamp(-1e6, 1e6) as i32
+    }
+    fn y(&self, y: f64) -> i32 {
+        self.plot.y0 + ((self.y1 - y) * self.sy).round().clamp(-1e6, 1e6) as i32
+    }
+}
+
+/// Draw `chart` into the panel rectangle `panel` of `canvas`.
+fn draw(canvas: &mut Canvas, text: &mut Typesetter, panel: Rect, chart: &Chart) {
     let ((x0, x1), (y0, y1)) = bounds(chart);
-    let mut ctx = ChartBuilder::on(area)
-        .caption(&chart.title, ("sans-serif", 22))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(70)
-        .build_cartesian_2d(x0..x1, y0..y1)
-        .map_err(|e| e.to_string())?;
-    ctx.configure_mesh()
-        .x_desc(&chart.x_label)
-        .y_desc(&chart.y_label)
-        .label_style(("sans-serif", 14))
-        .light_line_style(RGBColor(235, 235, 235))
-        .draw()
-        .map_err(|e| e.to_string())?;
-    let (w_px, h_px) = ctx.plotting_area().dim_in_pixel();
-    let px_per_unit = (w_px as f64 / (x1 - x0), h_px as f64 / (y1 - y0));
-    let mut any_label = false;
+    let caption_h = if chart.title.is_empty() {
+        0
+    } else {
+        CAPTION_PX as i32 + 10
+    };
+    let plot = Rect {
+        x0: panel.x0 + MARGIN + Y_LABEL_AREA,
+        y0: panel.y0 + MARGIN + caption_h,
+        x1: panel.x1 - MARGIN,
+        y1: panel.y1 - MARGIN - X_LABEL_AREA,
+    };
+    if plot.width() < 10 || plot.height() < 10 {
+        return;
+    }
+    if !chart.title.is_empty() {
+        let baseline = panel.y0 + MARGIN + text.ascent(CAPTION_PX);
+        let centre = (panel.x0 + panel.x1) / 2;
+        text.draw(
+            canvas,
+            &chart.title,
+            CAPTION_PX,
+            centre,
+            baseline,
+            Align::Centre,
+        );
+    }
+    let map = Mapping::new(plot, (x0, x1), (y0, y1));
+    let xt = Ticks::new(x0, x1, (plot.width() / 80).clamp(2, 12) as usize);
+    let yt = Ticks::new(y0, y1, (plot.height() / 24).clamp(2, 12) as usize);
+
+    // Grid: five light lines per tick step, a darker one at each tick.
+    canvas.clip_to(plot);
+    for (t, horizontal) in [(&xt, false), (&yt, true)] {
+        let minor = t.step / 5.0;
+        let px = minor * if horizontal { map.sy } else { map.sx };
+        if px >= 4.0 {
+            let (lo, hi) = if horizontal { (y0, y1) } else { (x0, x1) };
+            for k in (lo / minor).ceil() as i64..=(hi / minor).floor() as i64 {
+                let v = k as f64 * minor;
+                if horizontal {
+                    canvas.hline(plot.x0, plot.x1 - 1, map.y(v), MINOR_GRID);
+                } else {
+                    canvas.vline(map.x(v), plot.y0, plot.y1 - 1, MINOR_GRID);
+                }
+            }
+        }
+    }
+    for &v in &xt.values {
+        canvas.vline(map.x(v), plot.y0, plot.y1 - 1, MAJOR_GRID);
+    }
+    for &v in &yt.values {
+        canvas.hline(plot.x0, plot.x1 - 1, map.y(v), MAJOR_GRID);
+    }
+
+    // The series, clipped to the plot.
+    let mut legend: Vec<(&str, SeriesKind, u8)> = Vec::new();
     for (i, s) in chart.series.iter().enumerate() {
-        let color = PALETTE[i % PALETTE.len()];
+        let colour = canvas::series_colour(i);
         let pts: Vec<(f64, f64)> = s
             .points
             .iter()
             .copied()
             .filter(|(x, y)| x.is_finite() && y.is_finite())
             .collect();
-        let pts = match s.kind {
-            SeriesKind::Line if pts.windows(2).all(|w| w[0].0 <= w[1].0) => {
-                column_envelope(&pts, x0, px_per_unit.0)
-            }
-            SeriesKind::Line => thin_to_pixels(&pts, px_per_unit),
-            SeriesKind::Points => pts,
-        };
-        let anno = match s.kind {
+        match s.kind {
             SeriesKind::Line => {
-                // plotters fills a 2 px line as polygons, which leave gaps along
-                // near-vertical runs (the sides of a phase portrait); the 1 px line
-                // drawn over it closes them.
-                ctx.draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
-                    .map_err(|e| e.to_string())?;
-                ctx.draw_series(LineSeries::new(pts, color.stroke_width(1)))
-                    .map_err(|e| e.to_string())?
+                let pts = if pts.windows(2).all(|w| w[0].0 <= w[1].0) {
+                    column_envelope(&pts, x0, map.sx)
+                } else {
+                    thin_to_pixels(&pts, (map.sx, map.sy))
+                };
+                let px: Vec<(i32, i32)> = pts.iter().map(|&(x, y)| (map.x(x), map.y(y))).collect();
+                if let [only] = px.as_slice() {
+                    canvas.line(*only, *only, 2, colour);
+                }
+                for w in px.windows(2) {
+                    canvas.line(w[0], w[1], 2, colour);
+                }
             }
-            SeriesKind::Points => ctx
-                .draw_series(pts.into_iter().map(|p| Circle::new(p, 3, color.filled())))
-                .map_err(|e| e.to_string())?,
-        };
+            SeriesKind::Points => {
+                for &(x, y) in &pts {
+                    canvas.disc(map.x(x), map.y(y), 3, colour);
+                }
+            }
+        }
         if !s.label.is_empty() {
-            any_label = true;
-            anno.label(s.label.clone()).legend(move |(x, y)| {
-                PathElement::new(vec![(x, y), (x + 18, y)], color.stroke_width(3))
-            });
+            legend.push((&s.label, s.kind, colour));
         }
     }
-    if any_label {
-        ctx.configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .label_font(("sans-serif", 14))
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
-            .map_err(|e| e.to_string())?;
+    canvas.unclip();
+
+    // Axes, ticks and their labels.
+    canvas.vline(plot.x0 - 1, plot.y0, plot.y1, BLACK);
+    canvas.hline(plot.x0 - 1, plot.x1 - 1, plot.y1, BLACK);
+    let digit_h = text.cap_height(LABEL_PX);
+    for &v in &xt.values {
+        let x = map.x(v);
+        canvas.vline(x, plot.y1, plot.y1 + TICK_PX, BLACK);
+        let baseline = plot.y1 + TICK_PX + 4 + digit_h;
+        text.draw(canvas, &xt.label(v), LABEL_PX, x, baseline, Align::Centre);
     }
-    Ok(())
+    for &v in &yt.values {
+        let y = map.y(v);
+        canvas.hline(plot.x0 - 1 - TICK_PX, plot.x0 - 1, y, BLACK);
+        let baseline = y + digit_h / 2;
+        text.draw(
+            canvas,
+            &yt.label(v),
+            LABEL_PX,
+            plot.x0 - TICK_PX - 5,
+            baseline,
+            Align::Right,
+        );
+    }
+    if !chart.x_label.is_empty() {
+        let baseline = plot.y1 + X_LABEL_AREA - 4;
+        let centre = (plot.x0 + plot.x1) / 2;
+        text.draw(
+            canvas,
+            &chart.x_label,
+            LABEL_PX,
+            centre,
+            baseline,
+            Align::Centre,
+        );
+    }
+    if !chart.y_label.is_empty() {
+        let column = panel.x0 + MARGIN + text.ascent(LABEL_PX);
+        text.draw_up(
+            canvas,
+            &chart.y_label,
+            LABEL_PX,
+            column,
+            (plot.y0 + plot.y1) / 2,
+        );
+    }
+
+    // The legend, top right inside the plot.
+    if !legend.is_empty() {
+        let row_h = LABEL_PX as i32 + 6;
+        let text_w = legend
+            .iter()
+            .map(|(l, _, _)| text.width(l, LABEL_PX))
+            .max()
+            .unwrap_or(0);
+        let boxed = Rect {
+            x0: plot.x1 - 10 - (text_w + 40),
+            y0: plot.y0 + 10,
+            x1: plot.x1 - 10,
+            y1: plot.y0 + 10 + row_h * legend.len() as i32 + 8,
+        };
+        canvas.fill(boxed, WHITE);
+        canvas.frame(boxed, BLACK);
+        for (k, (label, kind, colour)) in legend.iter().enumerate() {
+            let mid = boxed.y0 + 4 + row_h * k as i32 + row_h / 2;
+            match kind {
+                SeriesKind::Line => {
+                    canvas.line((boxed.x0 + 8, mid), (boxed.x0 + 26, mid), 3, *colour)
+                }
+                SeriesKind::Points => canvas.disc(boxed.x0 + 17, mid, 3, *colour),
+            }
+            text.draw(
+                canvas,
+                label,
+                LABEL_PX,
+                boxed.x0 + 32,
+                mid + digit_h / 2,
+                Align::Left,
+            );
+        }
+    }
 }
 
 /// Smallest move, in pixels along x or y, from one drawn point of a line to the next.
@@ -310,37 +441,47 @@ pub fn save_png_grid(
     path: &Path,
     panel: (u32, u32),
 ) -> Result<(), PlotError> {
-    ensure_font();
-    let cols = cols.max(1);
-    let rows = charts.len().div_ceil(cols).max(1);
-    let size = (panel.0 * cols as u32, panel.1 * rows as u32);
-    let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
-    {
-        let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
-        root.fill(&WHITE)
-            .map_err(|e| PlotError::Draw(e.to_string()))?;
-        let areas = root.split_evenly((rows, cols));
-        for (chart, area) in charts.iter().zip(areas.iter()) {
-            draw(area, chart).map_err(PlotError::Draw)?;
-        }
-        root.present().map_err(|e| PlotError::Draw(e.to_string()))?;
-    }
+    let canvas = render_grid(charts, cols, panel);
     let mut file = crate::output::AtomicFile::create(path)?;
-    encode_png(&rgb, size, &mut file)?;
+    encode_png(&canvas, &mut file)?;
     file.flush()?;
     Ok(file.commit()?)
 }
 
-/// Encode an RGB8 image of `size` as PNG (fast deflate, `Sub` filter: one pass).
-fn encode_png(rgb: &[u8], size: (u32, u32), out: impl Write) -> Result<(), PlotError> {
+/// The image of [`save_png_grid`], not yet encoded.
+pub fn render_grid(charts: &[Chart], cols: usize, panel: (u32, u32)) -> Canvas {
+    let cols = cols.max(1);
+    let rows = charts.len().div_ceil(cols).max(1);
+    let (pw, ph) = (panel.0 as i32, panel.1 as i32);
+    let mut canvas = Canvas::new(pw as usize * cols, ph as usize * rows);
+    let mut text = Typesetter::new();
+    for (k, chart) in charts.iter().enumerate() {
+        let (r, c) = ((k / cols) as i32, (k % cols) as i32);
+        let rect = Rect {
+            x0: c * pw,
+            y0: r * ph,
+            x1: (c + 1) * pw,
+            y1: (r + 1) * ph,
+        };
+        draw(&mut canvas, &mut text, rect, chart);
+    }
+    canvas
+}
+
+/// Encode a canvas as an 8-bit indexed PNG of the chart palette: fast deflate after
+/// the Paeth filter, which zeroes the runs a chart is made of (vertical as well as
+/// horizontal). On the 1000 × 720 time response of the baseline world it gives 51 KB
+/// in 1.3 ms, against 94 KB (Up), 215 KB (Sub) and 253 KB (none).
+fn encode_png(canvas: &Canvas, out: impl Write) -> Result<(), PlotError> {
     let draw = |e: png::EncodingError| PlotError::Draw(format!("PNG encoding: {e}"));
-    let mut enc = png::Encoder::new(out, size.0, size.1);
-    enc.set_color(png::ColorType::Rgb);
+    let mut enc = png::Encoder::new(out, canvas.width as u32, canvas.height as u32);
+    enc.set_color(png::ColorType::Indexed);
     enc.set_depth(png::BitDepth::Eight);
+    enc.set_palette(canvas::palette().concat());
     enc.set_compression(png::Compression::Fast);
-    enc.set_filter(png::FilterType::Sub);
+    enc.set_filter(png::FilterType::Paeth);
     let mut w = enc.write_header().map_err(draw)?;
-    w.write_image_data(rgb).map_err(draw)?;
+    w.write_image_data(&canvas.pixels).map_err(draw)?;
     w.finish().map_err(draw)
 }
 
