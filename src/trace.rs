@@ -118,15 +118,7 @@ impl Trace {
     /// A copy holding every `k`-th sample (k ≥ 1) and the last one, for outputs written
     /// at a lower rate than the run's steps: the copy starts and ends where the trace does.
     pub fn decimated(&self, k: usize) -> Trace {
-        let k = k.max(1);
-        let n = self.time_s.len();
-        let pick = |v: &[f64]| -> Vec<f64> {
-            let mut out: Vec<f64> = v.iter().step_by(k).copied().collect();
-            if n > 0 && !(n - 1).is_multiple_of(k) {
-                out.push(v[n - 1]);
-            }
-            out
-        };
+        let pick = |v: &[f64]| Self::decimated_values(v, k);
         Trace {
             time_s: pick(&self.time_s),
             channels: self
@@ -139,6 +131,17 @@ impl Trace {
                 })
                 .collect(),
         }
+    }
+
+    /// One column as [`Trace::decimated`] keeps it: every `k`-th value and the last.
+    pub fn decimated_values(v: &[f64], k: usize) -> Vec<f64> {
+        let k = k.max(1);
+        let n = v.len();
+        let mut out: Vec<f64> = v.iter().step_by(k).copied().collect();
+        if n > 0 && !(n - 1).is_multiple_of(k) {
+            out.push(v[n - 1]);
+        }
+        out
     }
 
     /// How many samples [`Trace::decimated`] keeps of `n` with every `k`-th.

@@ -3,8 +3,8 @@
 //! A run of the lumped model fills one core; its trace files cost about as much CPU
 //! again (shortest round-trip floats for the CSV, two messages per sample for the
 //! MCAP). [`TraceFiles`] takes every `every`-th row as the engine records it and
-//! hands rows in blocks to one writer thread, which writes both files on the other
-//! core while the simulation steps. [`TraceFiles::finish`] adds the last row (the
+//! hands rows in blocks to two writer threads, one per file, which write them on the
+//! other core while the simulation steps. [`TraceFiles::finish`] adds the last row (the
 //! files hold every `every`-th sample and the last, as [`Trace::decimated`]) and the
 //! MCAP's run-end record, then renames both files into place.
 //!
@@ -18,7 +18,7 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::sync::mpsc;
+use std::sync::{Arc, mpsc};
 use std::thread::JoinHandle;
 
 use anyhow::Context;
@@ -31,22 +31,128 @@ const BLOCK_ROWS: usize = 256;
 
 enum Message {
     /// Rows of `1 + channels` values each: the time, then the channels.
-    Rows(Vec<f64>),
-    /// The MCAP's end record; then commit both files.
+    Rows(Arc<Vec<f64>>),
+    /// The MCAP's end record (ignored by the CSV writer); then commit the file.
     Finish(Option<(String, BTreeMap<String, String>)>),
 }
 
-/// The CSV and MCAP of one trace, written on a background thread as rows arrive.
-pub struct TraceFiles {
+/// One of the two files, fed by its own thread.
+trait RowSink: Send + 'static {
+    fn row(&mut self, t_s: f64, values: &[f64]) -> anyhow::Result<()>;
+    fn finish(self, end: Option<(String, BTreeMap<String, String>)>) -> anyhow::Result<()>;
+}
+
+struct CsvSink(TraceCsv, PathBuf);
+struct McapSink(TraceMcap, PathBuf);
+
+impl RowSink for CsvSink {
+    fn row(&mut self, t_s: f64, values: &[f64]) -> anyhow::Result<()> {
+        let path = &self.1;
+        self.0
+            .row(t_s, values)
+            .with_context(|| format!("writing {}", path.display()))
+    }
+    fn finish(self, _end: Option<(String, BTreeMap<String, String>)>) -> anyhow::Result<()> {
+        let path = self.1;
+        self.0
+            .commit()
+            .with_context(|| format!("writing {}", path.display()))
+    }
+}
+
+impl RowSink for McapSink {
+    fn row(&mut self, t_s: f64, values: &[f64]) -> anyhow::Result<()> {
+        let path = &self.1;
+        self.0
+            .row(t_s, values)
+            .with_context(|| format!("writing {}", path.display()))
+    }
+    fn finish(self, end: Option<(String, BTreeMap<String, String>)>) -> anyhow::Result<()> {
+        let path = self.1;
+        let end = end.as_ref().map(|(n, m)| (n.as_str(), m.clone()));
+        self.0
+            .finish(end)
+            .map(|_| ())
+            .with_context(|| format!("writing {}", path.display()))
+    }
+}
+
+/// A writer thread: rows into `sink` until Finish; the rows written.
+struct Writer {
     tx: Option<mpsc::Sender<Message>>,
     thread: Option<JoinHandle<anyhow::Result<usize>>>,
+}
+
+impl Writer {
+    fn spawn(name: &str, mut sink: impl RowSink, width: usize) -> anyhow::Result<Self> {
+        let (tx, rx) = mpsc::channel::<Message>();
+        let thread = std::thread::Builder::new()
+            .name(name.into())
+            .spawn(move || -> anyhow::Result<usize> {
+                let mut rows = 0;
+                for msg in rx {
+                    match msg {
+                        Message::Rows(block) => {
+                            for r in block.chunks_exact(width) {
+                                sink.row(r[0], &r[1..])?;
+                                rows += 1;
+                            }
+                        }
+                        Message::Finish(end) => {
+                            sink.finish(end)?;
+                            return Ok(rows);
+                        }
+                    }
+                }
+                // The sender went away without Finish: the run failed. Dropping the
+                // sink removes its temporary file.
+                anyhow::bail!("the trace files were abandoned")
+            })
+            .context("starting a trace-file writer thread")?;
+        Ok(Self {
+            tx: Some(tx),
+            thread: Some(thread),
+        })
+    }
+
+    fn send(&self, msg: Message) {
+        if let Some(tx) = &self.tx {
+            // A send fails only when the writer stopped on an error: `join` reports it.
+            let _ = tx.send(msg);
+        }
+    }
+
+    fn join(&mut self) -> anyhow::Result<usize> {
+        self.tx.take();
+        match self.thread.take() {
+            Some(t) => t
+                .join()
+                .unwrap_or_else(|_| Err(anyhow::anyhow!("a trace-file writer thread panicked"))),
+            None => Ok(0),
+        }
+    }
+}
+
+impl Drop for Writer {
+    fn drop(&mut self) {
+        // Not finished: close the channel so the thread drops (and removes) its file,
+        // and wait for it, so no temporary file outlives the command.
+        let _ = self.join();
+    }
+}
+
+/// The CSV and MCAP of one trace, each written on its own thread as rows arrive.
+pub struct TraceFiles {
+    csv: Writer,
+    mcap: Writer,
     every: usize,
     width: usize,
     block: Vec<f64>,
-    /// The last row seen and whether it was kept.
-    last: Vec<f64>,
-    last_kept: bool,
+    /// Rows to skip before the next one kept.
+    skip: usize,
+    /// Rows seen, and whether the last of them was kept.
     seen: usize,
+    last_kept: bool,
 }
 
 impl TraceFiles {
@@ -60,74 +166,40 @@ impl TraceFiles {
         every: usize,
     ) -> anyhow::Result<Self> {
         let names: Vec<&str> = channels.iter().map(|c| c.0).collect();
-        let mut csv_w =
+        let csv_w =
             TraceCsv::create(csv, &names).with_context(|| format!("writing {}", csv.display()))?;
-        let mut mcap_w = TraceMcap::create(mcap, meta, channels)
+        let mcap_w = TraceMcap::create(mcap, meta, channels)
             .with_context(|| format!("writing {}", mcap.display()))?;
-        let (csv_path, mcap_path): (PathBuf, PathBuf) = (csv.into(), mcap.into());
         let width = channels.len() + 1;
-        let (tx, rx) = mpsc::channel::<Message>();
-        let thread = std::thread::Builder::new()
-            .name("trace-files".into())
-            .spawn(move || -> anyhow::Result<usize> {
-                let mut rows = 0;
-                for msg in rx {
-                    match msg {
-                        Message::Rows(block) => {
-                            for r in block.chunks_exact(width) {
-                                csv_w
-                                    .row(r[0], &r[1..])
-                                    .with_context(|| format!("writing {}", csv_path.display()))?;
-                                mcap_w
-                                    .row(r[0], &r[1..])
-                                    .with_context(|| format!("writing {}", mcap_path.display()))?;
-                                rows += 1;
-                            }
-                        }
-                        Message::Finish(end) => {
-                            csv_w
-                                .commit()
-                                .with_context(|| format!("writing {}", csv_path.display()))?;
-                            let end = end.as_ref().map(|(n, m)| (n.as_str(), m.clone()));
-                            mcap_w
-                                .finish(end)
-                                .with_context(|| format!("writing {}", mcap_path.display()))?;
-                            return Ok(rows);
-                        }
-                    }
-                }
-                // The sender went away without Finish: the run failed. Dropping the
-                // writers removes their temporary files.
-                anyhow::bail!("the trace files were abandoned")
-            })
-            .context("starting the trace-file writer thread")?;
         Ok(Self {
-            tx: Some(tx),
-            thread: Some(thread),
+            csv: Writer::spawn("trace-csv", CsvSink(csv_w, csv.into()), width)?,
+            mcap: Writer::spawn("trace-mcap", McapSink(mcap_w, mcap.into()), width)?,
             every: every.max(1),
             width,
             block: Vec::with_capacity(BLOCK_ROWS * width),
-            last: Vec::with_capacity(width),
-            last_kept: false,
+            skip: 0,
             seen: 0,
+            last_kept: false,
         })
     }
 
-    /// The next row of the trace (row `k` of the run, counting from 0): its time and
-    /// one value per channel.
+    /// The next row of the trace: its time and one value per channel. Cheap for the
+    /// rows not kept (a counter), since the engine calls it every step.
+    #[inline]
     pub fn row(&mut self, t_s: f64, values: &[f64]) {
-        debug_assert_eq!(values.len() + 1, self.width, "one value per channel");
-        let keep = self.seen.is_multiple_of(self.every);
         self.seen += 1;
-        self.last.clear();
-        self.last.push(t_s);
-        self.last.extend_from_slice(values);
-        self.last_kept = keep;
-        if keep {
-            self.block.extend_from_slice(&self.last);
-            if self.block.len() >= BLOCK_ROWS * self.width {
-                self.send_block();
-            }
+        if self.skip > 0 {
+            self.skip -= 1;
+            self.last_kept = false;
+            return;
+        }
+        self.skip = self.every - 1;
+        self.last_kept = true;
+        debug_assert_eq!(values.len() + 1, self.width, "one value per channel");
+        self.block.push(t_s);
+        self.block.extend_from_slice(values);
+        if self.block.len() >= BLOCK_ROWS * self.width {
+            self.send_block();
         }
     }
 
@@ -135,42 +207,36 @@ impl TraceFiles {
         if self.block.is_empty() {
             return;
         }
-        let block = std::mem::replace(&mut self.block, Vec::with_capacity(BLOCK_ROWS * self.width));
-        if let Some(tx) = &self.tx {
-            // A send fails only when the writer stopped on an error: `finish` reports it.
-            let _ = tx.send(Message::Rows(block));
-        }
+        let fresh = Vec::with_capacity(BLOCK_ROWS * self.width);
+        let block = Arc::new(std::mem::replace(&mut self.block, fresh));
+        self.csv.send(Message::Rows(Arc::clone(&block)));
+        self.mcap.send(Message::Rows(block));
     }
 
-    /// Write the last row if it was not kept, the MCAP's `end` record, and rename both
-    /// files into place; returns the number of samples written.
+    /// Write the last row if it was not kept (`last`: the trace's last row, time and
+    /// one value per channel, as given to [`row`](Self::row)), the MCAP's `end`
+    /// record, and rename both files into place; returns the samples written.
     pub fn finish(
         mut self,
+        last: Option<(f64, &[f64])>,
         end: Option<(&str, BTreeMap<String, String>)>,
     ) -> anyhow::Result<usize> {
-        if !self.last_kept && !self.last.is_empty() {
-            let last = std::mem::take(&mut self.last);
-            self.block.extend_from_slice(&last);
+        if !self.last_kept
+            && self.seen > 0
+            && let Some((t, values)) = last
+        {
+            self.block.push(t);
+            self.block.extend_from_slice(values);
         }
         self.send_block();
-        if let Some(tx) = self.tx.take() {
-            let _ = tx.send(Message::Finish(end.map(|(n, m)| (n.to_string(), m))));
-        }
-        let thread = self.thread.take().expect("joined once");
-        thread
-            .join()
-            .unwrap_or_else(|_| Err(anyhow::anyhow!("the trace-file writer thread panicked")))
-    }
-}
-
-impl Drop for TraceFiles {
-    fn drop(&mut self) {
-        // Not finished: close the channel so the writer drops (and removes) its files,
-        // and wait for it, so no temporary file outlives the command.
-        self.tx.take();
-        if let Some(t) = self.thread.take() {
-            let _ = t.join();
-        }
+        self.csv.send(Message::Finish(None));
+        self.mcap
+            .send(Message::Finish(end.map(|(n, m)| (n.to_string(), m))));
+        let csv_rows = self.csv.join();
+        let mcap_rows = self.mcap.join();
+        let (csv_rows, mcap_rows) = (csv_rows?, mcap_rows?);
+        debug_assert_eq!(csv_rows, mcap_rows, "both files have every row");
+        Ok(csv_rows)
     }
 }
 
@@ -222,7 +288,17 @@ mod tests {
                 row[1] = t.channels[1].values[i];
                 s.row(t.time_s[i], &row);
             }
-            let rows = s.finish(Some(("end", end.clone()))).unwrap();
+            let last = n.checked_sub(1).map(|i| {
+                row[0] = t.channels[0].values[i];
+                row[1] = t.channels[1].values[i];
+                (t.time_s[i], row)
+            });
+            let rows = s
+                .finish(
+                    last.as_ref().map(|(t, r)| (*t, &r[..])),
+                    Some(("end", end.clone())),
+                )
+                .unwrap();
             assert_eq!(rows, Trace::decimated_len(n, every), "n {n} every {every}");
             for f in ["csv", "mcap"] {
                 let a = std::fs::read(d.join(format!("a.{f}"))).unwrap();

@@ -26,6 +26,7 @@ use crate::engine::{Detail, Divergence, RunEnd, RunOptions};
 use crate::lumped::{self, LumpedRun};
 use crate::plot::{Chart, Series, save_png, save_png_grid};
 use crate::record::{Metadata, RUN_END_RECORD_NAME};
+use crate::trace::Trace;
 use crate::trace_files::TraceFiles;
 
 /// Arguments of `flipflow lumped`.
@@ -288,11 +289,10 @@ fn write_outputs(
         RUN_END_RECORD_NAME,
         ending::run_end_metadata(&run.end, steps, simulated_s),
     );
-    let trace = run.trace.decimated(every);
     let write_response = || -> anyhow::Result<()> {
-        let t = &trace.time_s;
+        let t = Trace::decimated_values(&run.trace.time_s, every);
         let mm = |name: &str| -> Vec<(f64, f64)> {
-            let c = trace.channel(name).expect("channel");
+            let c = Trace::decimated_values(run.trace.channel(name).expect("channel"), every);
             t.iter().zip(c).map(|(t, x)| (*t, x * 1e3)).collect()
         };
         save_png_grid(
@@ -332,11 +332,18 @@ fn write_outputs(
         .with_context(|| format!("writing {}", paths.phase.display()))
     };
     let (samples, response, phase) = std::thread::scope(|scope| {
-        let response = scope.spawn(write_response);
-        let phase = scope.spawn(write_phase);
-        let samples = trace_files.finish(Some(end));
-        let join = |h: std::thread::ScopedJoinHandle<'_, anyhow::Result<()>>| {
-            h.join()
+        let named = |name: &str| std::thread::Builder::new().name(name.into());
+        let response = named("png-response").spawn_scoped(scope, write_response);
+        let phase = named("png-phase").spawn_scoped(scope, write_phase);
+        let last = run.trace.len().checked_sub(1).map(|i| {
+            let values: Vec<f64> = run.trace.channels.iter().map(|c| c.values[i]).collect();
+            (run.trace.time_s[i], values)
+        });
+        let last = last.as_ref().map(|(t, v)| (*t, v.as_slice()));
+        let samples = trace_files.finish(last, Some(end));
+        let join = |h: std::io::Result<std::thread::ScopedJoinHandle<'_, anyhow::Result<()>>>| {
+            h.context("starting an output thread")?
+                .join()
                 .unwrap_or_else(|_| Err(anyhow::anyhow!("an output thread panicked")))
         };
         (samples, join(response), join(phase))
