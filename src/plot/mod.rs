@@ -220,7 +220,7 @@ fn draw(canvas: &mut Canvas, text: &mut Typesetter, panel: Rect, chart: &Chart) 
         );
     }
     let map = Mapping::new(plot, (x0, x1), (y0, y1));
-    let xt = Ticks::new(x0, x1, (plot.width() / 80).clamp(2, 12) as usize);
+    let xt = Ticks::new(x0, x1, (plot.width() / 64).clamp(2, 12) as usize);
     let yt = Ticks::new(y0, y1, (plot.height() / 24).clamp(2, 12) as usize);
 
     // Grid: five light lines per tick step, a darker one at each tick.
