@@ -35,6 +35,7 @@ pub mod bench;
 mod error;
 mod material;
 mod observables;
+mod pairs;
 mod params;
 mod profile;
 mod screening;
@@ -49,7 +50,7 @@ pub use crate::scenario::{
     DEFAULT_RESTITUTION, FrictionPairs, PAPER_APERTURE_SHORT_M, PAPER_DENSITY_KG_M3,
     PAPER_FRICTION_PARTICLE_BAFFLE, PAPER_FRICTION_PARTICLE_PANEL,
     PAPER_FRICTION_PARTICLE_PARTICLE, PAPER_PANEL_SPAN_M, PAPER_PANEL_WIDTH_M,
-    PAPER_PARTICLE_COUNT, PAPER_RADII_M, ParticlesConfig, SizeClass, SpawnRegion,
+    PAPER_PARTICLE_COUNT, PAPER_RADII_M, PairContacts, ParticlesConfig, SizeClass, SpawnRegion,
 };
 pub use aperture::{
     AperturePlate, DEFAULT_PITCH_Z_M, DEFAULT_SEGMENTS, PAPER_APERTURE_M, PAPER_PANEL_THICKNESS_M,
@@ -62,6 +63,9 @@ pub use material::{
     MaterialTable, MaterialTag, PairwiseMaterials, PairwiseMode, TAG_COUNT, step_world,
 };
 pub use observables::{BedObservables, bed_observables};
+pub use pairs::{
+    DeckMotion, OwnPairs, PAIR_ITERATIONS, PAIR_SKIN_RADII, PairStats, Supports, particle_groups,
+};
 pub use params::{
     DEFAULT_MAX_SPEED_M_S, DEFAULT_SOLVER_SUBSTEPS, MAX_SUBSTEP_CONTACT_PERIODS,
     PAPER_POISSON_RATIO, PAPER_YOUNG_MODULUS_PA, REFERENCE_IMPACT_SPEED_M_S,

@@ -10,12 +10,14 @@ use rapier3d_f64::prelude::{
 };
 
 use super::aperture::{AperturePlate, PAPER_PANEL_THICKNESS_M, side_baffles};
+use super::pairs::{DeckMotion, Supports};
 use super::params::{
     DEFAULT_MAX_SPEED_M_S, MAX_SUBSTEP_CONTACT_PERIODS, particle_integration_parameters,
     substeps_resolving,
 };
 use super::{
-    DemError, MaterialTag, PairwiseMaterials, ParticleBed, ParticlesConfig, ScreeningCounter,
+    DemError, MaterialTag, OwnPairs, PairContacts, PairwiseMaterials, ParticleBed, ParticlesConfig,
+    ScreeningCounter,
 };
 use crate::engine::RunEnd;
 use crate::scenario::{PAPER_PANEL_SPAN_M, PAPER_PANEL_WIDTH_M, PAPER_PARTICLE_COUNT};
@@ -240,6 +242,8 @@ pub struct Tray {
     /// The screening counter (meaningful with an apertured deck).
     pub screening: ScreeningCounter,
     hooks: Option<PairwiseMaterials>,
+    /// The particle–particle contacts of our own (`particles.pair_contacts: Own`).
+    pub own_pairs: Option<OwnPairs>,
     deck: RigidBodyHandle,
     config: TrayConfig,
     step: u64,
@@ -264,11 +268,29 @@ impl Tray {
         let radii: Vec<f64> = p.size_classes.iter().map(|c| c.radius_m).collect();
         let screening = ScreeningCounter::new(&radii, bed.classes(), p.cut_size_m, [-hl, hl]);
         let hooks = bed.hooks();
+        if p.pair_contacts == PairContacts::Own && config.apertures.is_some() {
+            return Err(DemError::Invalid {
+                field: "particles.pair_contacts".to_string(),
+                value: "Own".to_string(),
+                reason: "our own pair contacts lean on a solid deck: use Rapier with an \
+                         apertured deck"
+                    .to_string(),
+            });
+        }
+        let supports = Supports {
+            half_length_m: hl,
+            half_width_m: 0.5 * config.width_m,
+            friction: [MaterialTag::Panel, MaterialTag::Baffle, MaterialTag::Other]
+                .map(|t| bed.table.friction_of(MaterialTag::Particle, t)),
+        };
+        let own_pairs = (p.pair_contacts == PairContacts::Own)
+            .then(|| OwnPairs::new(&mut world, &bed, Some(supports)));
         Ok(Self {
             world,
             bed,
             screening,
             hooks,
+            own_pairs,
             deck,
             config: config.clone(),
             step: 0,
@@ -301,7 +323,7 @@ impl Tray {
         let y = self.deck_y_m(self.time_s());
         for _ in 0..(duration_s / dt_s).ceil() as u64 {
             self.world.bodies[self.deck].set_next_kinematic_translation(Vector::new(0.0, y, 0.0));
-            super::step_world(&mut self.world, self.hooks.as_ref());
+            self.step_rapier(y, y);
         }
         self.world.integration_parameters.dt = run_dt;
         self.bed
@@ -309,6 +331,19 @@ impl Tray {
             .iter()
             .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
             .fold(0.0, f64::max)
+    }
+
+    /// Our own particle pairs, if any (the deck's top face moving from `y_now` to
+    /// `y_next`), then rapier's step (with the hooks when needed).
+    fn step_rapier(&mut self, y_now: f64, y_next: f64) {
+        if let Some(own) = &mut self.own_pairs {
+            let deck = DeckMotion {
+                top_y_m: y_now,
+                speed_m_s: (y_next - y_now) / self.world.integration_parameters.dt,
+            };
+            own.apply(&mut self.world, Some(deck));
+        }
+        super::step_world(&mut self.world, self.hooks.as_ref());
     }
 
     /// The divergence watchdog's finding, once a step produced a particle position
@@ -325,7 +360,7 @@ impl Tray {
         let t_next = (self.step + 1) as f64 * self.config.dt_s;
         let y = self.deck_y_m(t_next);
         self.world.bodies[self.deck].set_next_kinematic_translation(Vector::new(0.0, y, 0.0));
-        super::step_world(&mut self.world, self.hooks.as_ref());
+        self.step_rapier(self.deck_y_m(self.time_s()), y);
         self.step += 1;
         let bottom = y - self.config.thickness_m;
         for (i, &h) in self.bed.bodies.iter().enumerate() {

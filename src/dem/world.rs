@@ -300,6 +300,16 @@ pub fn vibrated_bed(
     seed: u64,
 ) -> Result<Box<dyn VibratedBed>, DemError> {
     let config = section.tray_config(particles);
+    if particles.pair_contacts == super::PairContacts::Own
+        && (section.slabs > 1 || section.precision == Precision::F32)
+    {
+        return Err(DemError::Invalid {
+            field: "particles.pair_contacts".to_string(),
+            value: "Own".to_string(),
+            reason: "Own runs in one f64 world only: use slabs: 1 and precision: F64, or Rapier"
+                .to_string(),
+        });
+    }
     Ok(if section.precision == Precision::F32 {
         if section.slabs > 1 {
             return Err(DemError::invalid(

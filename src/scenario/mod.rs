@@ -34,7 +34,8 @@ pub use particles::{
     DEFAULT_RESTITUTION, FrictionPairs, PAPER_APERTURE_SHORT_M, PAPER_DENSITY_KG_M3,
     PAPER_FRICTION_PARTICLE_BAFFLE, PAPER_FRICTION_PARTICLE_PANEL,
     PAPER_FRICTION_PARTICLE_PARTICLE, PAPER_PANEL_SPAN_M, PAPER_PANEL_WIDTH_M,
-    PAPER_PARTICLE_COUNT, PAPER_RADII_M, PairwiseMode, ParticlesConfig, SizeClass, SpawnRegion,
+    PAPER_PARTICLE_COUNT, PAPER_RADII_M, PairContacts, PairwiseMode, ParticlesConfig, SizeClass,
+    SpawnRegion,
 };
 pub use ron_text::{load_ron, parse_ron, read_ron};
 pub use screen::{ScreenConfig, default_feed};
@@ -187,6 +188,22 @@ impl Scenario {
         }
         if let Some(t) = &self.tray {
             t.validate(&v)?;
+        }
+        if self.particles.pair_contacts == PairContacts::Own && self.particles.count > 0 {
+            let one_f64_tray = self
+                .tray
+                .as_ref()
+                .is_some_and(|t| t.slabs == 1 && t.precision == crate::dem::Precision::F64);
+            if !one_f64_tray {
+                return Err(ScenarioError::Invalid {
+                    file: self.origin(),
+                    field: "particles.pair_contacts".to_string(),
+                    value: "Own".to_string(),
+                    reason: "Own is stepped by the tray world only (a `tray` section with \
+                             slabs: 1 and precision: F64); use Rapier"
+                        .to_string(),
+                });
+            }
         }
         if let Some(sc) = &self.screen {
             sc.validate(&v)?;

@@ -113,6 +113,9 @@ pub struct ParticlesConfig {
     pub restitution: f64,
     /// How the pairwise coefficients are enforced.
     pub pairwise: PairwiseMode,
+    /// Who solves the particle–particle contacts: rapier (default) or flipflow's own
+    /// pair solver (`crate::dem::OwnPairs`; the tray world only).
+    pub pair_contacts: PairContacts,
     /// Where particles are spawned.
     pub spawn: SpawnRegion,
     /// Screening cut size, m: particles with a diameter below it are undersize.
@@ -134,6 +137,7 @@ impl Default for ParticlesConfig {
             friction: FrictionPairs::default(),
             restitution: DEFAULT_RESTITUTION,
             pairwise: PairwiseMode::default(),
+            pair_contacts: PairContacts::default(),
             spawn: SpawnRegion::default(),
             cut_size_m: PAPER_APERTURE_SHORT_M,
         }
@@ -280,4 +284,16 @@ pub enum PairwiseMode {
     Auto,
     /// Always the contact-modification hook ([`PairwiseMaterials`](crate::dem::PairwiseMaterials)).
     Hooks,
+}
+
+/// Who solves the particle–particle contacts.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum PairContacts {
+    /// Rapier's contacts, like every other pair.
+    #[default]
+    Rapier,
+    /// flipflow's own pair solver on compact arrays (`crate::dem::OwnPairs`); the
+    /// particles stay rapier bodies and their wall contacts stay rapier's. The tray
+    /// world (one f64 world) only.
+    Own,
 }

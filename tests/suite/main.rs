@@ -17,6 +17,7 @@ mod common;
 mod dem_contact_stiffness;
 mod dem_determinism;
 mod dem_friction;
+mod dem_own_pairs;
 mod dem_restitution;
 mod dem_screening;
 mod dem_slabs;

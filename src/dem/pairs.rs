@@ -1,0 +1,740 @@
+//! [`OwnPairs`]: particle–particle contacts solved by flipflow instead of rapier, the
+//! particles staying rapier rigid bodies (`particles.pair_contacts: Own`).
+//!
+//! The particles' colliders get collision groups that filter particle–particle pairs
+//! ([`particle_groups`]): rapier's broad phase drops such a pair before it creates it
+//! (no contact-graph edge, no manifold), so rapier keeps only the particle–wall and
+//! particle–deck contacts. Before every rapier step [`OwnPairs::apply`]:
+//!
+//! 1. gathers the particles' positions and velocities into compact arrays (structure of
+//!    arrays, in the bed's order, which the spawn made spatial), and predicts the
+//!    velocities at the end of the step under gravity alone;
+//! 2. keeps a pair list (a Verlet list): every pair whose gap was below a skin
+//!    ([`PAIR_SKIN_RADII`] smallest radii) at its last rebuild, sorted by `(i, j)`,
+//!    `i < j`, with its impulses; rebuilt by a counting sort of the particles into a
+//!    uniform grid (cell: two largest radii plus the skin) once two particles may
+//!    have closed the skin since; a pair takes part in a step when its gap is below
+//!    rapier's prediction distance plus what the fastest two particles close in one
+//!    step;
+//! 3. warm-starts each such pair with its normal and (world-space, projected on the new
+//!    tangent plane) tangential impulses of the previous step; a pair out of reach
+//!    forgets them;
+//! 4. solves the pairs with [`PAIR_ITERATIONS`] projected Gauss–Seidel velocity
+//!    iterations: the soft normal constraint rapier uses (speculative: the gap may
+//!    close but not be crossed; penetration pushed out at `erp_inv_dt` of the world's
+//!    contact softness, capped at the maximum corrective velocity, the impulse
+//!    softened by its CFM factor), Coulomb friction with the pairwise
+//!    particle–particle coefficient (an isotropic disc of radius `μ p_n`), then
+//!    rapier's end-of-step restitution on pairs new in the step that approached and
+//!    took an impulse (the separating speed driven to `e` times the approach speed).
+//!    The tray's deck and walls take part as frictionless support planes
+//!    ([`Supports`]), whose impulses are taken off again afterwards: without them a
+//!    heavy sphere landing on a light one that rests on the deck would be stopped
+//!    only as fast as the light one passes momentum on to rapier's deck contact, one
+//!    step at a time (millimetres of overlap when the bed settles);
+//! 5. writes the velocity change back into the rapier bodies, which rapier then steps
+//!    with gravity and the wall contacts.
+//!
+//! Spheres need no manifold: one contact point on the line of centres, whose normal
+//! impulse exerts no torque and whose tangential effective mass is isotropic
+//! (`1 / Σ (1/m + r²/I) = 1 / Σ 3.5/m` for solid spheres). Everything runs in index
+//! order: the same input gives bit-identical output.
+
+use rapier3d_f64::prelude::{
+    Group, InteractionGroups, InteractionTestMode, PhysicsWorld, RigidBodyHandle, Vector,
+};
+
+use super::{MaterialTag, ParticleBed};
+
+/// Velocity iterations of the pair solve per step.
+pub const PAIR_ITERATIONS: usize = 8;
+
+/// Whether the support planes take friction in the pair solve. Off: with it a sphere
+/// wedged in a corner leans on the planes' friction in the solve while rapier's wall
+/// contacts, which never see those impulses, let it sink into its neighbour.
+const WALL_FRICTION: bool = false;
+
+/// Skin of the pair list, in smallest radii: the list holds the pairs whose gap was
+/// below it at its last rebuild, and is rebuilt when two particles may have closed it.
+pub const PAIR_SKIN_RADII: f64 = 0.5;
+
+/// Collision groups of a particle collider whose particle–particle pairs are solved by
+/// [`OwnPairs`]: member of group 1, colliding with every group but 1.
+pub fn particle_groups() -> InteractionGroups {
+    InteractionGroups::new(Group::GROUP_1, !Group::GROUP_1, InteractionTestMode::And)
+}
+
+/// A particle pair of one step.
+#[derive(Debug, Clone, Copy)]
+struct Pair {
+    i: u32,
+    j: u32,
+    /// Unit normal from `i` to `j`.
+    n: [f64; 3],
+    /// Surface gap (negative: overlap), m.
+    gap: f64,
+    /// Normal effective mass, kg.
+    m_n: f64,
+    /// Tangential effective mass, kg.
+    m_t: f64,
+    /// Accumulated normal impulse on `j` along `n`, N s.
+    p_n: f64,
+    /// Accumulated tangential impulse on `j`, world frame, N s.
+    p_t: [f64; 3],
+    /// Restitution target (negative: drive the separating speed to `-seed`), m/s.
+    seed: f64,
+}
+
+/// The tray's deck and walls as the pair solve sees them: planes that support the
+/// particles while the pair impulses are found. Their own impulses stay rapier's: the
+/// pair solve forgets them before writing back (see [`OwnPairs::apply`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Supports {
+    /// Inner faces of the end walls at x = ±this, m.
+    pub half_length_m: f64,
+    /// Inner faces of the side baffles at z = ±this, m.
+    pub half_width_m: f64,
+    /// Friction of a particle on the deck, the baffles and the end walls.
+    pub friction: [f64; 3],
+}
+
+/// The deck's top face at the start of the coming step and its vertical speed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DeckMotion {
+    /// Height of the top face, m.
+    pub top_y_m: f64,
+    /// Vertical speed over the step, m/s.
+    pub speed_m_s: f64,
+}
+
+/// A particle against a support plane in one step.
+#[derive(Debug, Clone, Copy)]
+struct WallContact {
+    k: u32,
+    /// 0: deck, 1/2: baffles at −z/+z, 3/4: end walls at −x/+x.
+    side: u8,
+    /// Unit normal out of the plane, into the particle.
+    n: [f64; 3],
+    gap: f64,
+    wall_v: [f64; 3],
+    mu: f64,
+    p_n: f64,
+    p_t: [f64; 3],
+}
+
+/// Particle–particle contacts of a [`ParticleBed`] solved on compact arrays.
+#[derive(Debug, Clone)]
+pub struct OwnPairs {
+    bodies: Vec<RigidBodyHandle>,
+    radius: Vec<f64>,
+    inv_mass: Vec<f64>,
+    /// Inverse moment of inertia `1 / (0.4 m r²)`.
+    inv_inertia: Vec<f64>,
+    pos: Vec<[f64; 3]>,
+    vel: Vec<[f64; 3]>,
+    ang: Vec<[f64; 3]>,
+    vel0: Vec<[f64; 3]>,
+    ang0: Vec<[f64; 3]>,
+    cell_of: Vec<u32>,
+    cell_start: Vec<u32>,
+    in_cell: Vec<u32>,
+    scratch: Vec<u32>,
+    /// Positions at the last rebuild of the pair list.
+    anchor: Vec<[f64; 3]>,
+    built: bool,
+    skin: f64,
+    /// Listed pairs, sorted by `(i, j)`, with their impulses.
+    pairs: Vec<Pair>,
+    previous: Vec<Pair>,
+    /// The listed pairs within reach this step.
+    active: Vec<u32>,
+    friction: f64,
+    restitution: f64,
+    max_radius: f64,
+    supports: Option<Supports>,
+    walls: Vec<WallContact>,
+    walls_previous: Vec<WallContact>,
+    /// Impulse and angular-velocity change the support planes gave each particle.
+    wall_dv: Vec<[f64; 3]>,
+    wall_dw: Vec<[f64; 3]>,
+}
+
+/// What the last [`OwnPairs::apply`] found, for tests and diagnostics.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PairStats {
+    /// Pairs within the margin.
+    pub pairs: usize,
+    /// Pairs overlapping at the start of the step.
+    pub touching: usize,
+    /// Mean overlap of the overlapping pairs, m.
+    pub mean_overlap_m: f64,
+    /// Largest overlap, m.
+    pub max_overlap_m: f64,
+}
+
+fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
+    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+}
+
+fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
+    [
+        a[1] * b[2] - a[2] * b[1],
+        a[2] * b[0] - a[0] * b[2],
+        a[0] * b[1] - a[1] * b[0],
+    ]
+}
+
+fn axpy(y: &mut [f64; 3], a: f64, x: [f64; 3]) {
+    y[0] += a * x[0];
+    y[1] += a * x[1];
+    y[2] += a * x[2];
+}
+
+fn scaled(a: f64, x: [f64; 3]) -> [f64; 3] {
+    [a * x[0], a * x[1], a * x[2]]
+}
+
+impl OwnPairs {
+    /// The pair solver of `bed` in `world`; gives the particles' colliders
+    /// [`particle_groups`], so rapier stops making particle–particle contacts.
+    /// `supports`: the tray's deck and walls, which the pair solve leans on (without
+    /// them a heavy particle landing on a light one resting on the deck would be
+    /// stopped only as fast as the light one can pass momentum on: one step at a time).
+    pub fn new(world: &mut PhysicsWorld, bed: &ParticleBed, supports: Option<Supports>) -> Self {
+        let n = bed.len();
+        let mut radius = Vec::with_capacity(n);
+        let mut inv_mass = Vec::with_capacity(n);
+        let mut inv_inertia = Vec::with_capacity(n);
+        for (k, (&b, &c)) in bed.bodies.iter().zip(&bed.colliders).enumerate() {
+            world.colliders[c].set_collision_groups(particle_groups());
+            let r = bed.spawned[k].radius_m;
+            let m = world.bodies[b].mass();
+            radius.push(r);
+            inv_mass.push(1.0 / m);
+            inv_inertia.push(1.0 / (0.4 * m * r * r));
+        }
+        let t = &bed.table;
+        let p = MaterialTag::Particle;
+        Self {
+            bodies: bed.bodies.clone(),
+            max_radius: radius.iter().copied().fold(0.0, f64::max),
+            inv_mass,
+            inv_inertia,
+            pos: vec![[0.0; 3]; n],
+            vel: vec![[0.0; 3]; n],
+            ang: vec![[0.0; 3]; n],
+            vel0: vec![[0.0; 3]; n],
+            ang0: vec![[0.0; 3]; n],
+            cell_of: vec![0; n],
+            cell_start: Vec::new(),
+            in_cell: vec![0; n],
+            scratch: Vec::new(),
+            anchor: vec![[0.0; 3]; n],
+            built: false,
+            skin: PAIR_SKIN_RADII * radius.iter().copied().fold(f64::INFINITY, f64::min),
+            pairs: Vec::new(),
+            previous: Vec::new(),
+            active: Vec::new(),
+            radius,
+            friction: t.friction_of(p, p),
+            restitution: t.restitution_of(p, p),
+            supports,
+            walls: Vec::new(),
+            walls_previous: Vec::new(),
+            wall_dv: vec![[0.0; 3]; n],
+            wall_dw: vec![[0.0; 3]; n],
+        }
+    }
+
+    /// Solve the particle pairs of the coming step of `world` (its `dt`, gravity and
+    /// contact softness) and write the velocity changes into the bodies. Call it right
+    /// before rapier's step. With [`Supports`] and the `deck`'s motion the particles
+    /// lean on the deck and walls during the solve (same soft normal constraint,
+    /// Coulomb friction with the table's coefficients, warm-started); what those planes
+    /// gave is taken off again before the write-back, so only the pair impulses reach
+    /// the bodies and rapier's own wall contacts carry the load.
+    pub fn apply(&mut self, world: &mut PhysicsWorld, deck: Option<DeckMotion>) {
+        let n = self.bodies.len();
+        if n == 0 {
+            return;
+        }
+        let ip = world.integration_parameters;
+        let h = ip.dt;
+        let g = [world.gravity.x, world.gravity.y, world.gravity.z];
+        let mut vmax: f64 = 0.0;
+        let mut moved: f64 = 0.0;
+        for k in 0..n {
+            let b = &world.bodies[self.bodies[k]];
+            let (p, v, w) = (b.translation(), b.linvel(), b.angvel());
+            self.pos[k] = [p.x, p.y, p.z];
+            self.vel0[k] = [v.x, v.y, v.z];
+            self.ang0[k] = [w.x, w.y, w.z];
+            self.vel[k] = [v.x + g[0] * h, v.y + g[1] * h, v.z + g[2] * h];
+            self.ang[k] = self.ang0[k];
+            vmax = vmax.max(dot(self.vel[k], self.vel[k]));
+            let d = [
+                self.pos[k][0] - self.anchor[k][0],
+                self.pos[k][1] - self.anchor[k][1],
+                self.pos[k][2] - self.anchor[k][2],
+            ];
+            moved = moved.max(dot(d, d));
+        }
+        // A pair takes part when its gap is below rapier's prediction distance plus what
+        // the fastest two particles close in one step; the list holds every pair within
+        // the skin of the last rebuild, so it is rebuilt once two particles may have
+        // closed the rest of the skin since.
+        let reach = ip.prediction_distance() + 2.0 * vmax.sqrt() * h;
+        if !self.built || 2.0 * moved.sqrt() + reach > self.skin {
+            self.rebuild((self.skin).max(2.0 * reach));
+        }
+        self.prepare(reach, h);
+        self.prepare_walls(reach, deck);
+        let erp_inv_dt = ip.contact_softness.erp_inv_dt(h);
+        let cfm = ip.contact_softness.cfm_factor(h);
+        let max_corr = ip.max_corrective_velocity();
+        for _ in 0..PAIR_ITERATIONS {
+            for a in 0..self.active.len() {
+                self.solve_pair(self.active[a] as usize, h, erp_inv_dt, cfm, max_corr);
+            }
+            for c in 0..self.walls.len() {
+                self.solve_wall(c, h, erp_inv_dt, cfm, max_corr);
+            }
+        }
+        for a in 0..self.active.len() {
+            self.solve_restitution(self.active[a] as usize);
+        }
+        for k in 0..n {
+            for a in 0..3 {
+                self.vel[k][a] -= self.wall_dv[k][a];
+                self.ang[k][a] -= self.wall_dw[k][a];
+            }
+        }
+        for k in 0..n {
+            let dv = [
+                self.vel[k][0] - g[0] * h - self.vel0[k][0],
+                self.vel[k][1] - g[1] * h - self.vel0[k][1],
+                self.vel[k][2] - g[2] * h - self.vel0[k][2],
+            ];
+            if dv == [0.0; 3] && self.ang[k] == self.ang0[k] {
+                continue;
+            }
+            let b = &mut world.bodies[self.bodies[k]];
+            let (v, w) = (self.vel0[k], self.ang[k]);
+            b.set_linvel(Vector::new(v[0] + dv[0], v[1] + dv[1], v[2] + dv[2]), true);
+            b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
+        }
+    }
+
+    /// Pairs of the last [`apply`](Self::apply) and their overlaps at its start.
+    pub fn stats(&self) -> PairStats {
+        let mut s = PairStats {
+            pairs: self.active.len(),
+            ..PairStats::default()
+        };
+        let mut sum = 0.0;
+        for &a in &self.active {
+            let p = &self.pairs[a as usize];
+            if p.gap < 0.0 {
+                s.touching += 1;
+                sum -= p.gap;
+                s.max_overlap_m = s.max_overlap_m.max(-p.gap);
+            }
+        }
+        if s.touching > 0 {
+            s.mean_overlap_m = sum / s.touching as f64;
+        }
+        s
+    }
+
+    /// Rebuild the pair list: every pair whose gap is below `skin`, sorted by `(i, j)`,
+    /// keeping the impulses of the pairs already listed.
+    fn rebuild(&mut self, skin: f64) {
+        self.built = true;
+        self.anchor.copy_from_slice(&self.pos);
+        let n = self.pos.len();
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        for p in &self.pos {
+            for a in 0..3 {
+                lo[a] = lo[a].min(p[a]);
+                hi[a] = hi[a].max(p[a]);
+            }
+        }
+        // Any two particles within the skin are in the same or neighbouring cells;
+        // cells are grown until the grid has at most ~8 cells per particle (clamping to
+        // the grid keeps that true for a particle far from the bed).
+        let mut cell = 2.0 * self.max_radius + skin;
+        let budget = 8 * n + 64;
+        let dims = loop {
+            let d = [0, 1, 2].map(|a| (((hi[a] - lo[a]) / cell).floor() as usize + 1).max(1));
+            if d[0].saturating_mul(d[1]).saturating_mul(d[2]) <= budget {
+                break d;
+            }
+            cell *= 1.5;
+        };
+        let cell_index = |p: [f64; 3]| -> [usize; 3] {
+            [0, 1, 2].map(|a| (((p[a] - lo[a]) / cell) as usize).min(dims[a] - 1))
+        };
+        let cells = dims[0] * dims[1] * dims[2];
+        self.cell_start.clear();
+        self.cell_start.resize(cells + 1, 0);
+        for k in 0..n {
+            let c = cell_index(self.pos[k]);
+            let id = (c[2] * dims[1] + c[1]) * dims[0] + c[0];
+            self.cell_of[k] = id as u32;
+            self.cell_start[id + 1] += 1;
+        }
+        for c in 0..cells {
+            self.cell_start[c + 1] += self.cell_start[c];
+        }
+        // Fill each cell in index order (a cursor per cell).
+        let mut cursor = std::mem::take(&mut self.scratch);
+        cursor.clear();
+        cursor.extend_from_slice(&self.cell_start[..cells]);
+        for k in 0..n {
+            let c = self.cell_of[k] as usize;
+            self.in_cell[cursor[c] as usize] = k as u32;
+            cursor[c] += 1;
+        }
+        let mut found = cursor;
+        std::mem::swap(&mut self.pairs, &mut self.previous);
+        self.pairs.clear();
+        let mut old = 0;
+        for i in 0..n {
+            found.clear();
+            let ci = cell_index(self.pos[i]);
+            let range = |a: usize| ci[a].saturating_sub(1)..=(ci[a] + 1).min(dims[a] - 1);
+            for z in range(2) {
+                for y in range(1) {
+                    let row = (z * dims[1] + y) * dims[0];
+                    let xs = range(0);
+                    let (a, b) = (
+                        self.cell_start[row + xs.start()] as usize,
+                        self.cell_start[row + xs.end() + 1] as usize,
+                    );
+                    for &j in &self.in_cell[a..b] {
+                        let ju = j as usize;
+                        if ju > i {
+                            let d = [
+                                self.pos[ju][0] - self.pos[i][0],
+                                self.pos[ju][1] - self.pos[i][1],
+                                self.pos[ju][2] - self.pos[i][2],
+                            ];
+                            let reach = self.radius[i] + self.radius[ju] + skin;
+                            if dot(d, d) < reach * reach {
+                                found.push(j);
+                            }
+                        }
+                    }
+                }
+            }
+            found.sort_unstable();
+            for &j in &found {
+                let key = (i as u32, j);
+                while old < self.previous.len()
+                    && (self.previous[old].i, self.previous[old].j) < key
+                {
+                    old += 1;
+                }
+                let (p_n, p_t) = match self.previous.get(old) {
+                    Some(q) if (q.i, q.j) == key => (q.p_n, q.p_t),
+                    _ => (0.0, [0.0; 3]),
+                };
+                let (ri, rj) = (self.radius[i], self.radius[j as usize]);
+                let imsum = self.inv_mass[i] + self.inv_mass[j as usize];
+                let im_t =
+                    imsum + ri * ri * self.inv_inertia[i] + rj * rj * self.inv_inertia[j as usize];
+                self.pairs.push(Pair {
+                    i: i as u32,
+                    j,
+                    n: [0.0; 3],
+                    gap: 0.0,
+                    m_n: 1.0 / imsum,
+                    m_t: 1.0 / im_t,
+                    p_n,
+                    p_t,
+                    seed: 0.0,
+                });
+            }
+        }
+        self.scratch = found;
+    }
+
+    /// This step's geometry of every listed pair; the pairs within `reach` become the
+    /// active ones, warm-started with last step's impulses (the tangential one
+    /// projected onto the new tangent plane); the others forget theirs.
+    fn prepare(&mut self, reach: f64, h: f64) {
+        self.active.clear();
+        for c in 0..self.pairs.len() {
+            let (i, j) = (self.pairs[c].i as usize, self.pairs[c].j as usize);
+            let d = [
+                self.pos[j][0] - self.pos[i][0],
+                self.pos[j][1] - self.pos[i][1],
+                self.pos[j][2] - self.pos[i][2],
+            ];
+            let dist = dot(d, d).sqrt();
+            let gap = dist - self.radius[i] - self.radius[j];
+            let pr = &mut self.pairs[c];
+            if gap >= reach || dist <= 0.0 {
+                pr.p_n = 0.0;
+                pr.p_t = [0.0; 3];
+                continue;
+            }
+            let nrm = scaled(1.0 / dist, d);
+            pr.n = nrm;
+            pr.gap = gap;
+            // Restitution: a pair that took no impulse last step is new; it bounces
+            // if it approaches fast enough to touch within the step.
+            let vn0 = dot(
+                [
+                    self.vel[j][0] - self.vel[i][0],
+                    self.vel[j][1] - self.vel[i][1],
+                    self.vel[j][2] - self.vel[i][2],
+                ],
+                nrm,
+            );
+            pr.seed = if pr.p_n == 0.0 && vn0 < 0.0 && gap + vn0 * h < 0.0 {
+                self.restitution * vn0
+            } else {
+                0.0
+            };
+            let t = pr.p_t;
+            let along = dot(t, nrm);
+            pr.p_t = [
+                t[0] - along * nrm[0],
+                t[1] - along * nrm[1],
+                t[2] - along * nrm[2],
+            ];
+            let (pn, pt) = (pr.p_n, pr.p_t);
+            self.active.push(c as u32);
+            let p = [
+                pn * nrm[0] + pt[0],
+                pn * nrm[1] + pt[1],
+                pn * nrm[2] + pt[2],
+            ];
+            if p != [0.0; 3] {
+                self.push(c, p);
+            }
+        }
+    }
+
+    /// This step's particle–plane contacts within `reach`, warm-started from the
+    /// previous step's.
+    fn prepare_walls(&mut self, reach: f64, deck: Option<DeckMotion>) {
+        std::mem::swap(&mut self.walls, &mut self.walls_previous);
+        self.walls.clear();
+        for k in 0..self.wall_dv.len() {
+            self.wall_dv[k] = [0.0; 3];
+            self.wall_dw[k] = [0.0; 3];
+        }
+        let (Some(s), Some(d)) = (self.supports, deck) else {
+            return;
+        };
+        let mut old = 0;
+        for k in 0..self.pos.len() {
+            let (p, r) = (self.pos[k], self.radius[k]);
+            let f = s.friction;
+            let planes: [(u8, [f64; 3], f64, f64); 5] = [
+                (0, [0.0, 1.0, 0.0], p[1] - d.top_y_m, f[0]),
+                (1, [0.0, 0.0, 1.0], p[2] + s.half_width_m, f[1]),
+                (2, [0.0, 0.0, -1.0], s.half_width_m - p[2], f[1]),
+                (3, [1.0, 0.0, 0.0], p[0] + s.half_length_m, f[2]),
+                (4, [-1.0, 0.0, 0.0], s.half_length_m - p[0], f[2]),
+            ];
+            let wall_v = [0.0, d.speed_m_s, 0.0];
+            for (side, n, centre_gap, mu) in planes {
+                let gap = centre_gap - r;
+                // Only a particle whose centre is on the inner side (not one that left
+                // the tray) leans on a plane.
+                if gap >= reach || centre_gap <= 0.0 {
+                    continue;
+                }
+                let key = (k as u32, side);
+                while old < self.walls_previous.len()
+                    && (self.walls_previous[old].k, self.walls_previous[old].side) < key
+                {
+                    old += 1;
+                }
+                let (p_n, p_t) = match self.walls_previous.get(old) {
+                    Some(q) if (q.k, q.side) == key => {
+                        let along = dot(q.p_t, n);
+                        (
+                            q.p_n,
+                            [
+                                q.p_t[0] - along * n[0],
+                                q.p_t[1] - along * n[1],
+                                q.p_t[2] - along * n[2],
+                            ],
+                        )
+                    }
+                    _ => (0.0, [0.0; 3]),
+                };
+                self.walls.push(WallContact {
+                    k: k as u32,
+                    side,
+                    n,
+                    gap,
+                    wall_v,
+                    mu,
+                    p_n,
+                    p_t,
+                });
+                let c = self.walls.len() - 1;
+                let imp = [
+                    p_n * n[0] + p_t[0],
+                    p_n * n[1] + p_t[1],
+                    p_n * n[2] + p_t[2],
+                ];
+                if imp != [0.0; 3] {
+                    self.push_wall(c, imp);
+                }
+            }
+        }
+    }
+
+    /// Apply the impulse `p` on the particle of plane contact `c`, and remember it.
+    fn push_wall(&mut self, c: usize, p: [f64; 3]) {
+        let w = self.walls[c];
+        let k = w.k as usize;
+        let dv = scaled(self.inv_mass[k], p);
+        let dw = scaled(-self.radius[k] * self.inv_inertia[k], cross(w.n, p));
+        for a in 0..3 {
+            self.vel[k][a] += dv[a];
+            self.ang[k][a] += dw[a];
+            self.wall_dv[k][a] += dv[a];
+            self.wall_dw[k][a] += dw[a];
+        }
+    }
+
+    /// One projected Gauss–Seidel update of plane contact `c`: normal, then friction.
+    fn solve_wall(&mut self, c: usize, h: f64, erp_inv_dt: f64, cfm: f64, max_corr: f64) {
+        let w = self.walls[c];
+        let k = w.k as usize;
+        let m = 1.0 / self.inv_mass[k];
+        let m_t = 1.0 / (self.inv_mass[k] + self.radius[k] * self.radius[k] * self.inv_inertia[k]);
+        let vrel = |s: &Self| {
+            let spin = cross(s.ang[k], scaled(-s.radius[k], w.n));
+            [
+                s.vel[k][0] + spin[0] - w.wall_v[0],
+                s.vel[k][1] + spin[1] - w.wall_v[1],
+                s.vel[k][2] + spin[2] - w.wall_v[2],
+            ]
+        };
+        let vn = dot(vrel(self), w.n);
+        let rhs = w.gap.max(0.0) / h + (w.gap * erp_inv_dt).clamp(-max_corr, 0.0);
+        let soft = if w.gap <= 0.0 { cfm } else { 1.0 };
+        let p_n = soft * (w.p_n - m * (vn + rhs)).max(0.0);
+        let dp = p_n - w.p_n;
+        self.walls[c].p_n = p_n;
+        if dp != 0.0 {
+            self.push_wall(c, scaled(dp, w.n));
+        }
+        if !WALL_FRICTION {
+            return;
+        }
+        let v = vrel(self);
+        let vn = dot(v, w.n);
+        let vt = [v[0] - vn * w.n[0], v[1] - vn * w.n[1], v[2] - vn * w.n[2]];
+        let mut pt = [
+            w.p_t[0] - m_t * vt[0],
+            w.p_t[1] - m_t * vt[1],
+            w.p_t[2] - m_t * vt[2],
+        ];
+        let limit = w.mu * p_n;
+        let len = dot(pt, pt).sqrt();
+        if len > limit {
+            pt = if len > 0.0 {
+                scaled(limit / len, pt)
+            } else {
+                [0.0; 3]
+            };
+        }
+        let dpt = [pt[0] - w.p_t[0], pt[1] - w.p_t[1], pt[2] - w.p_t[2]];
+        self.walls[c].p_t = pt;
+        if dpt != [0.0; 3] {
+            self.push_wall(c, dpt);
+        }
+    }
+
+    /// Apply the impulse `p` (on `j`, minus on `i`) at the contact of pair `c`.
+    fn push(&mut self, c: usize, p: [f64; 3]) {
+        let pr = self.pairs[c];
+        let (i, j) = (pr.i as usize, pr.j as usize);
+        axpy(&mut self.vel[j], self.inv_mass[j], p);
+        axpy(&mut self.vel[i], -self.inv_mass[i], p);
+        // Arms: r_i n from i's centre, −r_j n from j's.
+        let tq = cross(pr.n, p);
+        axpy(&mut self.ang[j], -self.radius[j] * self.inv_inertia[j], tq);
+        axpy(&mut self.ang[i], -self.radius[i] * self.inv_inertia[i], tq);
+    }
+
+    /// Velocity of `j`'s contact point relative to `i`'s, pair `c`.
+    fn relative_velocity(&self, c: usize) -> [f64; 3] {
+        let pr = &self.pairs[c];
+        let (i, j) = (pr.i as usize, pr.j as usize);
+        let wi = cross(self.ang[i], scaled(self.radius[i], pr.n));
+        let wj = cross(self.ang[j], scaled(-self.radius[j], pr.n));
+        [
+            self.vel[j][0] + wj[0] - self.vel[i][0] - wi[0],
+            self.vel[j][1] + wj[1] - self.vel[i][1] - wi[1],
+            self.vel[j][2] + wj[2] - self.vel[i][2] - wi[2],
+        ]
+    }
+
+    /// One projected Gauss–Seidel update of pair `c`: normal, then friction.
+    fn solve_pair(&mut self, c: usize, h: f64, erp_inv_dt: f64, cfm: f64, max_corr: f64) {
+        let pr = self.pairs[c];
+        let vrel = self.relative_velocity(c);
+        let vn = dot(vrel, pr.n);
+        let rhs = pr.gap.max(0.0) / h + (pr.gap * erp_inv_dt).clamp(-max_corr, 0.0);
+        let soft = if pr.gap <= 0.0 { cfm } else { 1.0 };
+        let p_n = soft * (pr.p_n - pr.m_n * (vn + rhs)).max(0.0);
+        let dp = p_n - pr.p_n;
+        self.pairs[c].p_n = p_n;
+        if dp != 0.0 {
+            self.push(c, scaled(dp, pr.n));
+        }
+        let vrel = self.relative_velocity(c);
+        let vn = dot(vrel, pr.n);
+        let vt = [
+            vrel[0] - vn * pr.n[0],
+            vrel[1] - vn * pr.n[1],
+            vrel[2] - vn * pr.n[2],
+        ];
+        let mut pt = [
+            pr.p_t[0] - pr.m_t * vt[0],
+            pr.p_t[1] - pr.m_t * vt[1],
+            pr.p_t[2] - pr.m_t * vt[2],
+        ];
+        let limit = self.friction * p_n;
+        let len = dot(pt, pt).sqrt();
+        if len > limit {
+            pt = if len > 0.0 {
+                scaled(limit / len, pt)
+            } else {
+                [0.0; 3]
+            };
+        }
+        let dpt = [pt[0] - pr.p_t[0], pt[1] - pr.p_t[1], pt[2] - pr.p_t[2]];
+        self.pairs[c].p_t = pt;
+        if dpt != [0.0; 3] {
+            self.push(c, dpt);
+        }
+    }
+
+    /// Rapier's end-of-step restitution: a pair new in the step that approached and
+    /// took a normal impulse leaves at `e` times its approach speed (rigidly).
+    fn solve_restitution(&mut self, c: usize) {
+        let pr = self.pairs[c];
+        if !(pr.seed < 0.0 && pr.p_n > 0.0) {
+            return;
+        }
+        let vn = dot(self.relative_velocity(c), pr.n);
+        let p_n = (pr.p_n - pr.m_n * (vn + pr.seed)).max(0.0);
+        let dp = p_n - pr.p_n;
+        self.pairs[c].p_n = p_n;
+        if dp != 0.0 {
+            self.push(c, scaled(dp, pr.n));
+        }
+    }
+}

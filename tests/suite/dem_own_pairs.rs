@@ -1,0 +1,282 @@
+//! Particle pairs of our own (`particles.pair_contacts: Own`, `dem::OwnPairs`): the
+//! tray stays deterministic, a settled bed neither sinks into itself nor loses
+//! particles through the deck, head-on impacts give the restitution, sliding impacts
+//! the Coulomb friction, a small pile comes to rest as rapier's does, and the scenario
+//! refuses `Own` where it is not stepped.
+
+use flipflow::dem::{
+    MaterialTag, OwnPairs, PairContacts, ParticleBed, ParticlesConfig, SpawnedParticle, Tray,
+    TrayConfig, particle_body, particle_world,
+};
+use flipflow::scenario::Scenario;
+use rapier3d_f64::prelude::{ColliderBuilder, Vector};
+
+fn own(count: usize) -> ParticlesConfig {
+    ParticlesConfig {
+        count,
+        pair_contacts: PairContacts::Own,
+        ..ParticlesConfig::default()
+    }
+}
+
+/// Positions and velocities (as bits) after settling and 300 vibrated steps.
+fn run_bits(seed: u64) -> Vec<u64> {
+    let mut t = Tray::new(&own(150), &TrayConfig::default(), seed).unwrap();
+    t.settle(0.1, 1e-3);
+    t.run(300, 10);
+    let mut bits = Vec::new();
+    for (p, v) in t
+        .bed
+        .centers_m(&t.world)
+        .iter()
+        .zip(t.bed.velocities_m_s(&t.world))
+    {
+        bits.extend(p.iter().chain(v.iter()).map(|x| x.to_bits()));
+    }
+    bits
+}
+
+#[test]
+fn own_pairs_are_bitwise_deterministic() {
+    let a = run_bits(7);
+    assert_eq!(a.len(), 150 * 6);
+    assert_eq!(a, run_bits(7));
+    assert_ne!(a, run_bits(8));
+}
+
+/// Mean and largest overlap of the touching particle pairs (brute force over the
+/// positions), and the lowest sphere bottom above the deck's top face, m.
+fn overlaps(t: &Tray) -> (f64, f64, f64) {
+    let c = t.bed.centers_m(&t.world);
+    let r: Vec<f64> = t.bed.spawned.iter().map(|p| p.radius_m).collect();
+    let (mut sum, mut max, mut n) = (0.0, 0.0f64, 0usize);
+    for i in 0..c.len() {
+        for j in i + 1..c.len() {
+            let d = ((c[i][0] - c[j][0]).powi(2)
+                + (c[i][1] - c[j][1]).powi(2)
+                + (c[i][2] - c[j][2]).powi(2))
+            .sqrt();
+            let o = r[i] + r[j] - d;
+            if o > 0.0 {
+                sum += o;
+                max = max.max(o);
+                n += 1;
+            }
+        }
+    }
+    let deck = t.deck_y_m(t.time_s());
+    let lowest = c
+        .iter()
+        .zip(&r)
+        .map(|(p, r)| p[1] - r - deck)
+        .fold(f64::INFINITY, f64::min);
+    (sum / n.max(1) as f64, max, lowest)
+}
+
+#[test]
+fn a_settled_bed_does_not_sink_into_itself_or_through_the_deck() {
+    let still = TrayConfig {
+        amplitude_m: 0.0,
+        ..TrayConfig::default()
+    };
+    let mut t = Tray::new(&own(800), &still, 1).unwrap();
+    t.settle(0.35, 1e-3);
+    t.run(500, 100);
+    let ip = t.world.integration_parameters;
+    let allowed = ip.allowed_linear_error();
+    let (mean, max, lowest) = overlaps(&t);
+    let mut rapier = Tray::new(&ParticlesConfig::paper(), &still, 1).unwrap();
+    rapier.settle(0.35, 1e-3);
+    rapier.run(500, 100);
+    let (r_mean, r_max, _) = overlaps(&rapier);
+    assert!(
+        mean < allowed,
+        "own: mean overlap {mean:e} m over the allowed error {allowed:e} (rapier: {r_mean:e})"
+    );
+    assert!(
+        max < 0.25 * 4.5e-3,
+        "own: largest overlap {max:e} m (rapier: {r_max:e})"
+    );
+    eprintln!(
+        "settled overlaps, own: mean {mean:e} m, max {max:e} m; rapier: mean {r_mean:e} m, max {r_max:e} m"
+    );
+    assert!(
+        lowest > -2.0 * allowed,
+        "a sphere sinks {lowest:e} m into the deck"
+    );
+    assert_eq!(t.screening.passed_total(), 0);
+    let s = t.own_pairs.as_ref().unwrap().stats();
+    assert!(s.touching > 400, "{s:?}: the bed's contacts are ours");
+}
+
+/// Two free spheres without gravity: `b` moves at `v` (m/s) towards `a` at rest, offset
+/// sideways by `offset_m`; returns the spheres' masses and final velocities.
+fn impact(
+    restitution: f64,
+    friction: f64,
+    v: [f64; 3],
+    offset_m: f64,
+) -> ([f64; 2], [[f64; 3]; 2]) {
+    let mut config = own(2);
+    config.restitution = restitution;
+    config.friction.particle_particle = friction;
+    let r = 7.5e-3;
+    let mut world = particle_world(2e-4, r, 15.0);
+    world.gravity = Vector::new(0.0, 0.0, 0.0);
+    let table = config.material_table();
+    let centres = [[0.0, 0.0, 0.0], [-2.0 * r - 1e-4, offset_m, 0.0]];
+    let mut bed = ParticleBed {
+        bodies: Vec::new(),
+        colliders: Vec::new(),
+        spawned: Vec::new(),
+        table: table.clone(),
+    };
+    for (i, c) in centres.iter().enumerate() {
+        let collider = table.collider(
+            ColliderBuilder::ball(r).density(config.density_kg_m3),
+            MaterialTag::Particle,
+            i as u64,
+        );
+        let (b, h) = world.insert(particle_body(*c), collider);
+        bed.bodies.push(b);
+        bed.colliders.push(h);
+        bed.spawned.push(SpawnedParticle {
+            class: 0,
+            radius_m: r,
+            center_m: *c,
+        });
+    }
+    world.bodies[bed.bodies[1]].set_linvel(Vector::new(v[0], v[1], v[2]), true);
+    let mut pairs = OwnPairs::new(&mut world, &bed, None);
+    for _ in 0..400 {
+        pairs.apply(&mut world, None);
+        world.step();
+    }
+    let get = |k: usize| {
+        let v = world.bodies[bed.bodies[k]].linvel();
+        [v.x, v.y, v.z]
+    };
+    let m = |k: usize| world.bodies[bed.bodies[k]].mass();
+    ([m(0), m(1)], [get(0), get(1)])
+}
+
+#[test]
+fn a_head_on_impact_gives_the_restitution() {
+    for e in [0.3, 0.5, 0.8] {
+        let (m, [va, vb]) = impact(e, 0.45, [1.0, 0.0, 0.0], 0.0);
+        let ratio = (va[0] - vb[0]) / 1.0;
+        assert!(
+            (ratio - e).abs() < 0.03 * e,
+            "e = {e}: rebound/impact {ratio}"
+        );
+        let p = m[0] * va[0] + m[1] * vb[0];
+        assert!(
+            (p - m[1]).abs() < 1e-9 * m[1],
+            "momentum {p} against {}",
+            m[1]
+        );
+    }
+    let (_, [va, vb]) = impact(0.0, 0.45, [1.0, 0.0, 0.0], 0.0);
+    assert!((va[0] - vb[0]).abs() < 0.01, "e = 0 bounces: {va:?} {vb:?}");
+}
+
+#[test]
+fn a_sliding_impact_takes_the_coulomb_friction() {
+    // Hit along x while sliding fast along z: the contact slips throughout, so the
+    // tangential impulse is μ times the normal one.
+    // Without restitution: rapier's end-of-step bounce (ours too) adds normal impulse
+    // after the friction is found.
+    for mu in [0.0, 0.45, 0.8] {
+        let (m, [va, _]) = impact(0.0, mu, [1.0, 0.0, 5.0], 0.0);
+        let (pn, pt) = (m[0] * va[0], m[0] * va[2]);
+        assert!(pn > 0.0);
+        assert!(
+            (pt - mu * pn).abs() < 0.02 * pn,
+            "μ = {mu}: tangential {pt} against μ × normal {}",
+            mu * pn
+        );
+    }
+}
+
+/// Four 7.5 mm spheres, three on the still deck 0.2 mm apart and one on top, after
+/// 1 s: the largest speed and the apex's drop, m.
+fn pile(pairs: PairContacts) -> (f64, f64) {
+    let r = 7.5e-3;
+    let mut config = own(4);
+    config.pair_contacts = pairs;
+    config.size_classes = vec![flipflow::dem::SizeClass {
+        radius_m: r,
+        fraction: 1.0,
+    }];
+    let still = TrayConfig {
+        amplitude_m: 0.0,
+        ..TrayConfig::default()
+    };
+    let mut t = Tray::new(&config, &still, 1).unwrap();
+    let s = 2.0 * r + 2e-4;
+    let base = [
+        [0.0, r + 1e-4, 0.0],
+        [s, r + 1e-4, 0.0],
+        [0.5 * s, r + 1e-4, 0.5 * 3f64.sqrt() * s],
+    ];
+    let top_y = r + 1e-4 + (2.0f64 / 3.0).sqrt() * s;
+    let apex = [0.5 * s, top_y, 3f64.sqrt() / 6.0 * s];
+    for (k, p) in base.iter().chain([&apex]).enumerate() {
+        let b = &mut t.world.bodies[t.bed.bodies[k]];
+        b.set_translation(Vector::new(p[0], p[1], p[2]), true);
+        b.set_linvel(Vector::new(0.0, 0.0, 0.0), true);
+    }
+    t.run(5000, 100);
+    let c = t.bed.centers_m(&t.world);
+    let v = t.bed.velocities_m_s(&t.world);
+    let speed = v
+        .iter()
+        .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+        .fold(0.0, f64::max);
+    (speed, top_y - c[3][1])
+}
+
+#[test]
+fn a_small_pile_comes_to_rest() {
+    let (speed, drop) = pile(PairContacts::Own);
+    let (r_speed, r_drop) = pile(PairContacts::Rapier);
+    eprintln!("pile: own {speed} m/s, drop {drop} m; rapier {r_speed} m/s, drop {r_drop} m");
+    // The base spheres roll apart a little under the apex in both (no rolling
+    // resistance); ours must hold the apex as rapier does, within 0.2 mm.
+    assert!(speed < 1e-3, "still moving at {speed} m/s");
+    assert!(
+        r_speed < 1e-3,
+        "rapier's pile still moving at {r_speed} m/s"
+    );
+    assert!(
+        (drop - r_drop).abs() < 2e-4,
+        "the top sphere sinks {drop} m (rapier: {r_drop} m)"
+    );
+}
+
+#[test]
+fn own_pairs_are_refused_outside_the_one_world_f64_tray() {
+    let e = Scenario::from_ron_str("(particles: (count: 10, pair_contacts: Own))", "<test>")
+        .and_then(|s| s.validate().map(|_| s))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("particles.pair_contacts"), "{e}");
+    let e = Scenario::from_ron_str(
+        "(particles: (count: 10, pair_contacts: Own), tray: (slabs: 2))",
+        "<test>",
+    )
+    .and_then(|s| s.validate().map(|_| s))
+    .unwrap_err()
+    .to_string();
+    assert!(e.contains("particles.pair_contacts"), "{e}");
+    let s = Scenario::from_ron_str(
+        "(particles: (count: 10, pair_contacts: Own), tray: ())",
+        "<test>",
+    )
+    .unwrap();
+    s.validate().unwrap();
+    assert_eq!(
+        Scenario::default().particles.pair_contacts,
+        PairContacts::Rapier
+    );
+}
