@@ -47,7 +47,7 @@ use rapier3d_f64::prelude::{
 use super::{MaterialTag, ParticleBed};
 
 /// Velocity iterations of the pair solve per step.
-pub const PAIR_ITERATIONS: usize = 8;
+pub const PAIR_ITERATIONS: usize = 4;
 
 /// Whether the support planes take friction in the pair solve. Off: with it a sphere
 /// wedged in a corner leans on the planes' friction in the solve while rapier's wall
