@@ -64,6 +64,19 @@ pub fn particle_groups() -> InteractionGroups {
     InteractionGroups::new(Group::GROUP_1, !Group::GROUP_1, InteractionTestMode::And)
 }
 
+/// Unbiased relaxation iterations after the biased ones.
+pub const PAIR_RELAXATIONS: usize = 1;
+
+/// The soft normal constraint of one pass: step, push-out rate, CFM factor and the
+/// push-out speed cap (0, 1 and 0: the unbiased relaxation).
+#[derive(Debug, Clone, Copy)]
+struct Softness {
+    h: f64,
+    erp_inv_dt: f64,
+    cfm: f64,
+    max_corr: f64,
+}
+
 /// A particle pair of one step.
 #[derive(Debug, Clone, Copy)]
 struct Pair {
@@ -135,6 +148,8 @@ pub struct OwnPairs {
     ang: Vec<[f64; 3]>,
     vel0: Vec<[f64; 3]>,
     ang0: Vec<[f64; 3]>,
+    /// Velocity of the biased solve (pair impulses only), for the push-out shift.
+    shift: Vec<[f64; 3]>,
     cell_of: Vec<u32>,
     cell_start: Vec<u32>,
     in_cell: Vec<u32>,
@@ -225,6 +240,7 @@ impl OwnPairs {
             ang: vec![[0.0; 3]; n],
             vel0: vec![[0.0; 3]; n],
             ang0: vec![[0.0; 3]; n],
+            shift: vec![[0.0; 3]; n],
             cell_of: vec![0; n],
             cell_start: Vec::new(),
             in_cell: vec![0; n],
@@ -292,12 +308,40 @@ impl OwnPairs {
         let erp_inv_dt = ip.contact_softness.erp_inv_dt(h);
         let cfm = ip.contact_softness.cfm_factor(h);
         let max_corr = ip.max_corrective_velocity();
+        let biased = Softness {
+            h,
+            erp_inv_dt,
+            cfm,
+            max_corr,
+        };
         for _ in 0..PAIR_ITERATIONS {
             for a in 0..self.active.len() {
-                self.solve_pair(self.active[a] as usize, h, erp_inv_dt, cfm, max_corr);
+                self.solve_pair(self.active[a] as usize, &biased);
             }
             for c in 0..self.walls.len() {
-                self.solve_wall(c, h, erp_inv_dt, cfm, max_corr);
+                self.solve_wall(c, &biased);
+            }
+        }
+        // What the pair impulses' push-out moves the particles by (the velocity of the
+        // biased solve, less the planes'), before the unbiased relaxation takes the
+        // push-out velocity off again (rapier's substep: solve, integrate, relax).
+        for k in 0..n {
+            for a in 0..3 {
+                self.shift[k][a] = self.vel[k][a] - self.wall_dv[k][a];
+            }
+        }
+        let relax = Softness {
+            h,
+            erp_inv_dt: 0.0,
+            cfm: 1.0,
+            max_corr: 0.0,
+        };
+        for _ in 0..PAIR_RELAXATIONS {
+            for a in 0..self.active.len() {
+                self.solve_pair(self.active[a] as usize, &relax);
+            }
+            for c in 0..self.walls.len() {
+                self.solve_wall(c, &relax);
             }
         }
         for a in 0..self.active.len() {
@@ -320,6 +364,15 @@ impl OwnPairs {
             }
             let b = &mut world.bodies[self.bodies[k]];
             let (v, w) = (self.vel0[k], self.ang[k]);
+            let dx = [
+                (self.shift[k][0] - self.vel[k][0]) * h,
+                (self.shift[k][1] - self.vel[k][1]) * h,
+                (self.shift[k][2] - self.vel[k][2]) * h,
+            ];
+            if dx != [0.0; 3] {
+                let p = self.pos[k];
+                b.set_translation(Vector::new(p[0] + dx[0], p[1] + dx[1], p[2] + dx[2]), true);
+            }
             b.set_linvel(Vector::new(v[0] + dv[0], v[1] + dv[1], v[2] + dv[2]), true);
             b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
         }
@@ -607,7 +660,13 @@ impl OwnPairs {
     }
 
     /// One projected Gauss–Seidel update of plane contact `c`: normal, then friction.
-    fn solve_wall(&mut self, c: usize, h: f64, erp_inv_dt: f64, cfm: f64, max_corr: f64) {
+    fn solve_wall(&mut self, c: usize, soft: &Softness) {
+        let Softness {
+            h,
+            erp_inv_dt,
+            cfm,
+            max_corr,
+        } = *soft;
         let w = self.walls[c];
         let k = w.k as usize;
         let m = 1.0 / self.inv_mass[k];
@@ -682,7 +741,13 @@ impl OwnPairs {
     }
 
     /// One projected Gauss–Seidel update of pair `c`: normal, then friction.
-    fn solve_pair(&mut self, c: usize, h: f64, erp_inv_dt: f64, cfm: f64, max_corr: f64) {
+    fn solve_pair(&mut self, c: usize, soft: &Softness) {
+        let Softness {
+            h,
+            erp_inv_dt,
+            cfm,
+            max_corr,
+        } = *soft;
         let pr = self.pairs[c];
         let vrel = self.relative_velocity(c);
         let vn = dot(vrel, pr.n);

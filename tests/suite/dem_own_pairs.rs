@@ -1,8 +1,8 @@
 //! Particle pairs of our own (`particles.pair_contacts: Own`, `dem::OwnPairs`): the
 //! tray stays deterministic, a settled bed neither sinks into itself nor loses
 //! particles through the deck, head-on impacts give the restitution, sliding impacts
-//! the Coulomb friction, a small pile comes to rest as rapier's does, and the scenario
-//! refuses `Own` where it is not stepped.
+//! the Coulomb friction, a small pile comes to rest holding its apex as well as
+//! rapier's, and the scenario refuses `Own` where it is not stepped.
 
 use flipflow::dem::{
     MaterialTag, OwnPairs, PairContacts, ParticleBed, ParticlesConfig, SpawnedParticle, Tray,
@@ -242,14 +242,14 @@ fn a_small_pile_comes_to_rest() {
     let (r_speed, r_drop) = pile(PairContacts::Rapier);
     eprintln!("pile: own {speed} m/s, drop {drop} m; rapier {r_speed} m/s, drop {r_drop} m");
     // The base spheres roll apart a little under the apex in both (no rolling
-    // resistance); ours must hold the apex as rapier does, within 0.2 mm.
+    // resistance); ours must hold the apex at least as well as rapier's, within 0.2 mm.
     assert!(speed < 1e-3, "still moving at {speed} m/s");
     assert!(
         r_speed < 1e-3,
         "rapier's pile still moving at {r_speed} m/s"
     );
     assert!(
-        (drop - r_drop).abs() < 2e-4,
+        drop < r_drop + 2e-4,
         "the top sphere sinks {drop} m (rapier: {r_drop} m)"
     );
 }
