@@ -88,8 +88,9 @@ struct Summary<'a> {
     file_samples: usize,
     /// Wall time of the simulation (with its steady-state analysis), s.
     simulation_s: f64,
-    /// Wall time from the end of the simulation until every file is in place, s (0
-    /// with `--no-files`; the trace CSV and MCAP are written while the run steps).
+    /// Wall time spent on the files outside the simulation, s: opening them before the
+    /// run, and from its end until every file is in place (0 with `--no-files`; the
+    /// trace CSV and MCAP are written on other threads while the run steps).
     outputs_s: f64,
 }
 
@@ -109,13 +110,13 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
         (!args.no_files).then_some(dir.as_path()),
     )?;
     let stop = signals::install()?;
-    let started = Instant::now();
     let dt = s.dt_s();
     let progress = Reporter::steps("lumped", estimate.steps_per_run, dt);
     progress.announce(&estimate);
     let mut observe = |p: &crate::engine::Progress| progress.set(p.step);
     let paths = OutputPaths::in_dir(&dir);
-    // The trace files are written on another thread while the run steps.
+    // The trace files are written on other threads while the run steps.
+    let files_started = Instant::now();
     let mut trace_files = if args.no_files {
         None
     } else {
@@ -128,11 +129,13 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
             every,
         )?)
     };
+    let files_setup_s = files_started.elapsed().as_secs_f64();
     let mut on_row = |t: f64, row: &[f64]| {
         if let Some(f) = trace_files.as_mut() {
             f.row(t, row);
         }
     };
+    let started = Instant::now();
     let run = lumped::simulate_with_rows(
         &s,
         RunOptions::default()
@@ -155,7 +158,7 @@ pub fn run(args: LumpedArgs) -> anyhow::Result<()> {
             .map(|p| p.display().to_string())
             .collect();
     }
-    let outputs_s = started.elapsed().as_secs_f64();
+    let outputs_s = files_setup_s + started.elapsed().as_secs_f64();
     let st = &run.steady;
     let summary = Summary {
         scenario: &s.name,
