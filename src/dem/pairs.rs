@@ -205,6 +205,29 @@ fn axpy(y: &mut [f64; 3], a: f64, x: [f64; 3]) {
     y[2] += a * x[2];
 }
 
+/// One friction update of a contact with normal `n`: the accumulated tangential
+/// impulse `p_t` minus `m_t` times the relative velocity's tangential part `v - (v·n) n`,
+/// projected back onto the Coulomb disc of radius `limit`; returns the new impulse and
+/// its change.
+fn coulomb(p_t: [f64; 3], m_t: f64, v: [f64; 3], n: [f64; 3], limit: f64) -> ([f64; 3], [f64; 3]) {
+    let vn = dot(v, n);
+    let vt = [v[0] - vn * n[0], v[1] - vn * n[1], v[2] - vn * n[2]];
+    let mut pt = [
+        p_t[0] - m_t * vt[0],
+        p_t[1] - m_t * vt[1],
+        p_t[2] - m_t * vt[2],
+    ];
+    let len = dot(pt, pt).sqrt();
+    if len > limit {
+        pt = if len > 0.0 {
+            scaled(limit / len, pt)
+        } else {
+            [0.0; 3]
+        };
+    }
+    (pt, [pt[0] - p_t[0], pt[1] - p_t[1], pt[2] - p_t[2]])
+}
+
 fn scaled(a: f64, x: [f64; 3]) -> [f64; 3] {
     [a * x[0], a * x[1], a * x[2]]
 }
@@ -691,24 +714,7 @@ impl OwnPairs {
         if !WALL_FRICTION {
             return;
         }
-        let v = vrel(self);
-        let vn = dot(v, w.n);
-        let vt = [v[0] - vn * w.n[0], v[1] - vn * w.n[1], v[2] - vn * w.n[2]];
-        let mut pt = [
-            w.p_t[0] - m_t * vt[0],
-            w.p_t[1] - m_t * vt[1],
-            w.p_t[2] - m_t * vt[2],
-        ];
-        let limit = w.mu * p_n;
-        let len = dot(pt, pt).sqrt();
-        if len > limit {
-            pt = if len > 0.0 {
-                scaled(limit / len, pt)
-            } else {
-                [0.0; 3]
-            };
-        }
-        let dpt = [pt[0] - w.p_t[0], pt[1] - w.p_t[1], pt[2] - w.p_t[2]];
+        let (pt, dpt) = coulomb(w.p_t, m_t, vrel(self), w.n, w.mu * p_n);
         self.walls[c].p_t = pt;
         if dpt != [0.0; 3] {
             self.push_wall(c, dpt);
@@ -760,27 +766,7 @@ impl OwnPairs {
             self.push(c, scaled(dp, pr.n));
         }
         let vrel = self.relative_velocity(c);
-        let vn = dot(vrel, pr.n);
-        let vt = [
-            vrel[0] - vn * pr.n[0],
-            vrel[1] - vn * pr.n[1],
-            vrel[2] - vn * pr.n[2],
-        ];
-        let mut pt = [
-            pr.p_t[0] - pr.m_t * vt[0],
-            pr.p_t[1] - pr.m_t * vt[1],
-            pr.p_t[2] - pr.m_t * vt[2],
-        ];
-        let limit = self.friction * p_n;
-        let len = dot(pt, pt).sqrt();
-        if len > limit {
-            pt = if len > 0.0 {
-                scaled(limit / len, pt)
-            } else {
-                [0.0; 3]
-            };
-        }
-        let dpt = [pt[0] - pr.p_t[0], pt[1] - pr.p_t[1], pt[2] - pr.p_t[2]];
+        let (pt, dpt) = coulomb(pr.p_t, pr.m_t, vrel, pr.n, self.friction * p_n);
         self.pairs[c].p_t = pt;
         if dpt != [0.0; 3] {
             self.push(c, dpt);
