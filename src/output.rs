@@ -175,8 +175,18 @@ where
 
 /// A CSV writer on an [`AtomicFile`] at `dest`; finish it with [`commit_csv`].
 pub fn csv_writer(dest: &Path) -> io::Result<csv::Writer<AtomicFile>> {
+    csv_writer_quoting(dest, csv::QuoteStyle::Necessary)
+}
+
+/// [`csv_writer`] with the quoting rule `quote` (`Never` for a file of numbers under a
+/// header of plain names: no field is scanned for characters that need quotes).
+pub fn csv_writer_quoting(
+    dest: &Path,
+    quote: csv::QuoteStyle,
+) -> io::Result<csv::Writer<AtomicFile>> {
     Ok(csv::WriterBuilder::new()
         .buffer_capacity(WRITE_BUFFER_BYTES)
+        .quote_style(quote)
         .from_writer(AtomicFile::create(dest)?))
 }
 

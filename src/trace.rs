@@ -6,7 +6,7 @@
 
 use std::path::Path;
 
-use crate::output::{commit_csv, csv_writer};
+use crate::output::{commit_csv, csv_writer_quoting};
 
 /// A trace's CSV written row by row (what [`Trace::write_csv`] writes, for a caller
 /// that has the rows one at a time): under a temporary name until
@@ -19,7 +19,15 @@ pub struct TraceCsv {
 impl TraceCsv {
     /// Start the file at `path` with the header `time_s,<names>`.
     pub fn create(path: &Path, names: &[&str]) -> std::io::Result<Self> {
-        let mut w = csv_writer(path)?;
+        // Every field after the header is a number, which never needs quotes; so do
+        // plain names. Anything else in the header keeps the scan for quotes.
+        let plain = |n: &str| n.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_');
+        let quote = if names.iter().all(|n| plain(n)) {
+            csv::QuoteStyle::Never
+        } else {
+            csv::QuoteStyle::Necessary
+        };
+        let mut w = csv_writer_quoting(path, quote)?;
         w.write_record(std::iter::once("time_s").chain(names.iter().copied()))?;
         Ok(Self {
             w,
@@ -274,6 +282,27 @@ mod tests {
             assert_eq!(a.name, b.name);
             assert_eq!(bits(&a.values), bits(&b.values), "{}", a.name);
         }
+        let _ = std::fs::remove_file(&path);
+    }
+
+    #[test]
+    fn a_channel_name_that_needs_quotes_is_quoted_and_reads_back() {
+        // Plain names switch off the scan for quotes; any other name keeps it.
+        let mut trace = Trace::new(&[("x1_m", "m"), ("odd, \"name\"", "N")]);
+        trace.push(0.0, &[1.5, -2.0e-7]);
+        trace.push(0.5, &[f64::INFINITY, 3.0]);
+        let path = std::env::temp_dir()
+            .join(format!("flipflow-trace-{}", std::process::id()))
+            .join("quoted.csv");
+        trace.write_csv(&path).unwrap();
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(
+            text.starts_with("time_s,x1_m,\"odd, \"\"name\"\"\"\n"),
+            "{text}"
+        );
+        let back = Trace::read_csv(&path).unwrap();
+        assert_eq!(back.channels[1].name, "odd, \"name\"");
+        assert_eq!(back.channels[1].values, [-2.0e-7, 3.0]);
         let _ = std::fs::remove_file(&path);
     }
 

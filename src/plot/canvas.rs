@@ -199,6 +199,48 @@ impl Canvas {
         let sx = if a.0 < b.0 { 1 } else { -1 };
         let sy = if a.1 < b.1 { 1 } else { -1 };
         let mut err = dx + dy;
+        // The common case: the whole stamped box inside the clip, so no pixel needs its
+        // own test (the same pixels as below, a fraction of the work).
+        let inside = self.clip.contains(a.0.min(b.0), a.1.min(b.1))
+            && self
+                .clip
+                .contains(a.0.max(b.0) + pen - 1, a.1.max(b.1) + pen - 1);
+        if inside && pen >= 1 {
+            let w = self.width as isize;
+            let pen = pen as usize;
+            let mut at = y as isize * w + x as isize;
+            let (step_x, step_y) = (sx as isize, sy as isize * w);
+            loop {
+                let at0 = at as usize;
+                if pen == 2 {
+                    // The charts' pen: four stores (a loop over `pen` becomes a call
+                    // to memset per row).
+                    self.pixels[at0] = c;
+                    self.pixels[at0 + 1] = c;
+                    self.pixels[at0 + self.width] = c;
+                    self.pixels[at0 + self.width + 1] = c;
+                } else {
+                    for j in 0..pen {
+                        let row = at0 + j * self.width;
+                        self.pixels[row..row + pen].fill(c);
+                    }
+                }
+                if (x, y) == b {
+                    return;
+                }
+                let e2 = 2 * err;
+                if e2 >= dy {
+                    err += dy;
+                    x += sx;
+                    at += step_x;
+                }
+                if e2 <= dx {
+                    err += dx;
+                    y += sy;
+                    at += step_y;
+                }
+            }
+        }
         loop {
             self.dot(x, y, pen, c);
             if (x, y) == b {
@@ -245,6 +287,61 @@ impl Canvas {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Reference: a `pen × pen` stamp at every pixel of the Bresenham line.
+    fn stamped(w: usize, h: usize, a: (i32, i32), b: (i32, i32), pen: i32) -> Vec<u8> {
+        let mut c = Canvas::new(w, h);
+        let (dx, dy) = ((b.0 - a.0).abs(), -(b.1 - a.1).abs());
+        let (sx, sy) = ((b.0 - a.0).signum(), (b.1 - a.1).signum());
+        let (mut x, mut y, mut err) = (a.0, a.1, dx + dy);
+        loop {
+            for j in 0..pen.max(1) {
+                for i in 0..pen.max(1) {
+                    c.set(x + i, y + j, BLACK);
+                }
+            }
+            if (x, y) == b {
+                return c.pixels;
+            }
+            let e2 = 2 * err;
+            if e2 >= dy {
+                err += dy;
+                x += sx;
+            }
+            if e2 <= dx {
+                err += dx;
+                y += sy;
+            }
+        }
+    }
+
+    #[test]
+    fn lines_inside_and_across_the_edge_are_the_stamped_bresenham_line() {
+        // Segments wholly inside (the fast path), touching the last column and row, and
+        // leaving the canvas (the per-pixel path), in all eight octants.
+        let ends = [
+            (3, 4),
+            (30, 9),
+            (5, 27),
+            (29, 28),
+            (31, 15),
+            (16, 31),
+            (-4, 12),
+            (12, 40),
+        ];
+        for &a in &ends {
+            for &b in &ends {
+                for pen in 1..=3 {
+                    let mut c = Canvas::new(32, 32);
+                    c.line(a, b, pen, BLACK);
+                    assert!(
+                        c.pixels == stamped(32, 32, a, b, pen),
+                        "{a:?} {b:?} pen {pen}"
+                    );
+                }
+            }
+        }
+    }
 
     #[test]
     fn a_line_visits_both_ends_and_stays_in_its_box() {

@@ -147,14 +147,16 @@ impl ScalarSchema {
     /// Append the encoded message (timestamp `t_ns`, then every value) to `buf`.
     /// The caller checks `values.len() == fields().len()`.
     pub fn encode(&self, t_ns: u64, values: &[f64], buf: &mut Vec<u8>) {
-        let mut ts = Vec::with_capacity(16);
-        put_key(&mut ts, 1, WIRE_VARINT);
-        put_varint(&mut ts, t_ns / 1_000_000_000);
-        put_key(&mut ts, 2, WIRE_VARINT);
-        put_varint(&mut ts, t_ns % 1_000_000_000);
+        // The Timestamp submessage: two keys of one byte and two varints.
+        let (secs, nanos) = (t_ns / 1_000_000_000, t_ns % 1_000_000_000);
+        let ts_len = 2 + varint_len(secs) + varint_len(nanos);
+        buf.reserve(ts_len + 2 + values.len() * 10);
         put_key(buf, TIMESTAMP_TAG, WIRE_LEN);
-        put_varint(buf, ts.len() as u64);
-        buf.extend_from_slice(&ts);
+        put_varint(buf, ts_len as u64);
+        put_key(buf, 1, WIRE_VARINT);
+        put_varint(buf, secs);
+        put_key(buf, 2, WIRE_VARINT);
+        put_varint(buf, nanos);
         for (i, v) in values.iter().enumerate() {
             put_key(buf, FIRST_VALUE_TAG + i as u32, WIRE_FIXED64);
             buf.extend_from_slice(&v.to_le_bytes());
@@ -249,6 +251,11 @@ fn put_varint(buf: &mut Vec<u8>, mut v: u64) {
     buf.push(v as u8);
 }
 
+/// Bytes of `v` as a varint.
+fn varint_len(v: u64) -> usize {
+    (64 - (v | 1).leading_zeros() as usize).div_ceil(7)
+}
+
 fn get_varint(data: &mut &[u8]) -> Option<u64> {
     let mut v = 0u64;
     for shift in (0..64).step_by(7) {
@@ -286,6 +293,25 @@ mod tests {
         assert_eq!(t, 12_345_678_901);
         assert_eq!(back[0].to_bits(), v[0].to_bits());
         assert_eq!(back[1].to_bits(), v[1].to_bits());
+    }
+
+    #[test]
+    fn varint_len_is_the_written_length() {
+        for v in [
+            0,
+            1,
+            127,
+            128,
+            16_383,
+            16_384,
+            999_999_999,
+            u32::MAX as u64,
+            u64::MAX,
+        ] {
+            let mut buf = Vec::new();
+            put_varint(&mut buf, v);
+            assert_eq!(varint_len(v), buf.len(), "{v}");
+        }
     }
 
     #[test]
