@@ -35,7 +35,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         ("optimize", || Ok(crate::optimize::bench_figures())),
     ];
     // Without --full, the steady DEM tray at 800 and 3 200 particles runs only when
-    // asked for (`--only dem-steady`, f64 and f32 worlds, ~4 CPU-minutes); --full adds 12 800.
+    // asked for (`--only dem-steady`: the f64 world with rapier's and with our own particle
+    // pairs, and the f32 world, ~5 CPU-minutes); --full adds 12 800.
     // Likewise the default screen deck at steady state (`--only screen`, ~3 wall-minutes:
     // 7 s simulated to reach it), and the loaded machine at 800 particles on the x-only
     // and the 3D frames (`--only machine-3d`, ~20 wall-seconds).

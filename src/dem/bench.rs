@@ -370,11 +370,16 @@ pub const STEADY_COUNTS: [usize; 2] = [800, 3200];
 pub const STEADY_COUNT_FULL: usize = 12_800;
 
 /// The steady-vibration run of the bare tray (`worlds/dem_tray.ron`'s defaults) with
-/// `count` particles: settled, vibrated for the first second, then [`STEADY_PERIODS`]
-/// periods timed (process CPU).
-pub fn steady_run(count: usize, section: &super::TraySection) -> super::TrayRun {
+/// `count` particles whose pairs are solved by `pairs`: settled, vibrated for the
+/// first second, then [`STEADY_PERIODS`] periods timed (process CPU).
+pub fn steady_run(
+    count: usize,
+    section: &super::TraySection,
+    pairs: crate::scenario::PairContacts,
+) -> super::TrayRun {
     let particles = ParticlesConfig {
         count,
+        pair_contacts: pairs,
         ..ParticlesConfig::paper()
     };
     let period = std::f64::consts::TAU / section.omega_rad_s;
@@ -383,33 +388,56 @@ pub fn steady_run(count: usize, section: &super::TraySection) -> super::TrayRun 
         .expect("the paper's particles are valid")
 }
 
-/// Figures of the steady-vibration benchmark at `counts`, in rapier's f64 build and
-/// in its f32 build (`tray.precision`): CPU µs per particle-step (process CPU, every
-/// thread) and its ratio to the first count's in the same build, wall and CPU s per
-/// simulated s, the bed's observables, and the f32 build's CPU over the f64 build's.
+/// One world the steady benchmark times: its label, rapier build and pair solver.
+struct Variant {
+    label: &'static str,
+    precision: super::Precision,
+    pairs: crate::scenario::PairContacts,
+}
+
+/// Figures of the steady-vibration benchmark at `counts`, in three worlds: rapier's
+/// f64 build with rapier's particle pairs (the default), the same with the pairs of
+/// our own (`particles.pair_contacts: Own`), and rapier's f32 build
+/// (`tray.precision`, when built in). Per world and count: CPU µs per particle-step
+/// (process CPU, every thread) and its ratio to the first count's in the same world,
+/// CPU and wall s per simulated s, the bed's COM height and KE; per count, each other
+/// world's CPU over the default's.
 pub fn steady_figures(counts: &[usize]) -> Vec<Figure> {
     use super::Precision;
+    use crate::scenario::PairContacts;
+    let variants: Vec<Variant> = [
+        Variant {
+            label: "f64",
+            precision: Precision::F64,
+            pairs: PairContacts::Rapier,
+        },
+        Variant {
+            label: "f64 own pairs",
+            precision: Precision::F64,
+            pairs: PairContacts::Own,
+        },
+    ]
+    .into_iter()
+    // The f32 build only in a flipflow built with it (`--features f32-tray`).
+    .chain(cfg!(feature = "f32-tray").then_some(Variant {
+        label: "f32",
+        precision: Precision::F32,
+        pairs: PairContacts::Rapier,
+    }))
+    .collect();
     let mut out = Vec::new();
-    let mut first = [None, None];
+    let mut first = vec![None; variants.len()];
     for &n in counts {
-        let mut us_of = [f64::NAN; 2];
-        // The f32 build only in a flipflow built with it (`--features f32-tray`).
-        let builds = [Precision::F64]
-            .into_iter()
-            .chain(cfg!(feature = "f32-tray").then_some(Precision::F32));
-        for (k, precision) in builds.enumerate() {
+        let mut us_of = vec![f64::NAN; variants.len()];
+        for (k, v) in variants.iter().enumerate() {
             let section = super::TraySection {
-                precision,
+                precision: v.precision,
                 ..super::TraySection::default()
             };
-            let r = steady_run(n, &section);
-            let build = match precision {
-                Precision::F64 => "f64",
-                Precision::F32 => "f32",
-            };
+            let r = steady_run(n, &section, v.pairs);
             let tag = format!(
-                "dem tray steady (from {} s, {STEADY_PERIODS} periods), {n} particles, {build}",
-                section.steady_from_s
+                "dem tray steady (from {} s, {STEADY_PERIODS} periods), {n} particles, {}",
+                section.steady_from_s, v.label
             );
             let fig = |what: &str, value: f64, unit: &str, target: &str| {
                 Figure::new(format!("{tag}: {what}"), value, unit, target)
@@ -437,13 +465,18 @@ pub fn steady_figures(counts: &[usize]) -> Vec<Figure> {
                 out.push(fig("KE per particle", o.ke_per_particle_j * 1e3, "mJ", ""));
             }
         }
-        if us_of.iter().all(|x| x.is_finite()) {
-            out.push(Figure::new(
-                format!("dem tray steady, {n} particles: CPU per particle-step, f32 over f64"),
-                us_of[1] / us_of[0],
-                "×",
-                "",
-            ));
+        for (k, v) in variants.iter().enumerate().skip(1) {
+            if us_of[0].is_finite() && us_of[k].is_finite() {
+                out.push(Figure::new(
+                    format!(
+                        "dem tray steady, {n} particles: CPU per particle-step, {} over f64",
+                        v.label
+                    ),
+                    us_of[k] / us_of[0],
+                    "×",
+                    "",
+                ));
+            }
         }
     }
     out
@@ -458,7 +491,7 @@ mod tests {
     #[test]
     fn steady_figures_time_four_periods_after_the_first_second() {
         let section = crate::dem::TraySection::default();
-        let r = steady_run(60, &section);
+        let r = steady_run(60, &section, crate::scenario::PairContacts::Rapier);
         let t = r.timing.expect("timed");
         let period_steps = std::f64::consts::TAU / section.omega_rad_s / section.dt_s;
         assert_eq!(t.steps, (STEADY_PERIODS * period_steps).round() as u64);
@@ -469,22 +502,30 @@ mod tests {
         assert!(t.cpu_per_particle_step_us > 0.0);
         let f = steady_figures(&[60, 90]);
         let f32_built = cfg!(feature = "f32-tray");
-        let builds: &[&str] = if f32_built { &["f64", "f32"] } else { &["f64"] };
-        for build in builds {
+        let mut worlds = vec!["f64:", "f64 own pairs:"];
+        if f32_built {
+            worlds.push("f32:");
+        }
+        for world in &worlds {
             let ratio: Vec<f64> = f
                 .iter()
-                .filter(|x| x.name.contains(build) && x.name.ends_with("over the first count's"))
+                .filter(|x| {
+                    x.name.contains(&format!(", {world}"))
+                        && x.name.ends_with("over the first count's")
+                })
                 .map(|x| x.value)
                 .collect();
-            assert_eq!(ratio.len(), 2, "{build}");
+            assert_eq!(ratio.len(), 2, "{world}");
             assert_eq!(ratio[0], 1.0);
             assert!(ratio[1] > 0.0);
         }
-        let f32_over_f64 = f
-            .iter()
-            .filter(|x| x.name.ends_with("f32 over f64"))
-            .count();
-        assert_eq!(f32_over_f64, if f32_built { 2 } else { 0 });
+        let over = |what: &str| {
+            f.iter()
+                .filter(|x| x.name.ends_with(&format!("{what} over f64")))
+                .count()
+        };
+        assert_eq!(over("own pairs"), 2);
+        assert_eq!(over("f32"), if f32_built { 2 } else { 0 });
         if !f32_built {
             assert!(
                 !f.iter().any(|x| x.name.contains("f32")),
