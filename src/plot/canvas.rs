@@ -193,67 +193,33 @@ impl Canvas {
     /// A line from `a` to `b` (pixel centres) drawn with a `pen × pen` square pen:
     /// every pixel the Bresenham line visits, grown `pen - 1` pixels right and down.
     pub fn line(&mut self, a: (i32, i32), b: (i32, i32), pen: i32, c: u8) {
-        let (mut x, mut y) = a;
-        let dx = (b.0 - a.0).abs();
-        let dy = -(b.1 - a.1).abs();
-        let sx = if a.0 < b.0 { 1 } else { -1 };
-        let sy = if a.1 < b.1 { 1 } else { -1 };
-        let mut err = dx + dy;
         // The common case: the whole stamped box inside the clip, so no pixel needs its
-        // own test (the same pixels as below, a fraction of the work).
-        let inside = self.clip.contains(a.0.min(b.0), a.1.min(b.1))
+        // own test (the same pixels as `dot`, a fraction of the work).
+        let inside = pen >= 1
+            && self.clip.contains(a.0.min(b.0), a.1.min(b.1))
             && self
                 .clip
                 .contains(a.0.max(b.0) + pen - 1, a.1.max(b.1) + pen - 1);
-        if inside && pen >= 1 {
-            let w = self.width as isize;
-            let pen = pen as usize;
-            let mut at = y as isize * w + x as isize;
-            let (step_x, step_y) = (sx as isize, sy as isize * w);
-            loop {
-                let at0 = at as usize;
-                if pen == 2 {
-                    // The charts' pen: four stores (a loop over `pen` becomes a call
-                    // to memset per row).
-                    self.pixels[at0] = c;
-                    self.pixels[at0 + 1] = c;
-                    self.pixels[at0 + self.width] = c;
-                    self.pixels[at0 + self.width + 1] = c;
-                } else {
-                    for j in 0..pen {
-                        let row = at0 + j * self.width;
-                        self.pixels[row..row + pen].fill(c);
-                    }
-                }
-                if (x, y) == b {
-                    return;
-                }
-                let e2 = 2 * err;
-                if e2 >= dy {
-                    err += dy;
-                    x += sx;
-                    at += step_x;
-                }
-                if e2 <= dx {
-                    err += dx;
-                    y += sy;
-                    at += step_y;
-                }
+        if !inside {
+            for (x, y) in Bresenham::new(a, b) {
+                self.dot(x, y, pen, c);
             }
+            return;
         }
-        loop {
-            self.dot(x, y, pen, c);
-            if (x, y) == b {
-                break;
-            }
-            let e2 = 2 * err;
-            if e2 >= dy {
-                err += dy;
-                x += sx;
-            }
-            if e2 <= dx {
-                err += dx;
-                y += sy;
+        let (w, pen) = (self.width, pen as usize);
+        for (x, y) in Bresenham::new(a, b) {
+            let at = y as usize * w + x as usize;
+            if pen == 2 {
+                // The charts' pen: four stores (a loop over `pen` becomes a call to
+                // memset per row).
+                self.pixels[at] = c;
+                self.pixels[at + 1] = c;
+                self.pixels[at + w] = c;
+                self.pixels[at + w + 1] = c;
+            } else {
+                for j in 0..pen {
+                    self.pixels[at + j * w..at + j * w + pen].fill(c);
+                }
             }
         }
     }
@@ -284,35 +250,75 @@ impl Canvas {
     }
 }
 
+/// The pixels of the Bresenham line from `a` to `b`, both ends included.
+struct Bresenham {
+    at: (i32, i32),
+    end: (i32, i32),
+    d: (i32, i32),
+    step: (i32, i32),
+    err: i32,
+    done: bool,
+}
+
+impl Bresenham {
+    fn new(a: (i32, i32), b: (i32, i32)) -> Self {
+        let d = ((b.0 - a.0).abs(), -(b.1 - a.1).abs());
+        Self {
+            at: a,
+            end: b,
+            d,
+            step: (
+                if a.0 < b.0 { 1 } else { -1 },
+                if a.1 < b.1 { 1 } else { -1 },
+            ),
+            err: d.0 + d.1,
+            done: false,
+        }
+    }
+}
+
+impl Iterator for Bresenham {
+    type Item = (i32, i32);
+
+    #[inline]
+    fn next(&mut self) -> Option<(i32, i32)> {
+        if self.done {
+            return None;
+        }
+        let here = self.at;
+        if here == self.end {
+            self.done = true;
+            return Some(here);
+        }
+        let e2 = 2 * self.err;
+        if e2 >= self.d.1 {
+            self.err += self.d.1;
+            self.at.0 += self.step.0;
+        }
+        if e2 <= self.d.0 {
+            self.err += self.d.0;
+            self.at.1 += self.step.1;
+        }
+        Some(here)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// Reference: a `pen × pen` stamp at every pixel of the Bresenham line.
+    /// Reference: a `pen × pen` stamp at every pixel of the Bresenham line, each pixel
+    /// clipped on its own.
     fn stamped(w: usize, h: usize, a: (i32, i32), b: (i32, i32), pen: i32) -> Vec<u8> {
         let mut c = Canvas::new(w, h);
-        let (dx, dy) = ((b.0 - a.0).abs(), -(b.1 - a.1).abs());
-        let (sx, sy) = ((b.0 - a.0).signum(), (b.1 - a.1).signum());
-        let (mut x, mut y, mut err) = (a.0, a.1, dx + dy);
-        loop {
+        for (x, y) in Bresenham::new(a, b) {
             for j in 0..pen.max(1) {
                 for i in 0..pen.max(1) {
                     c.set(x + i, y + j, BLACK);
                 }
             }
-            if (x, y) == b {
-                return c.pixels;
-            }
-            let e2 = 2 * err;
-            if e2 >= dy {
-                err += dy;
-                x += sx;
-            }
-            if e2 <= dx {
-                err += dx;
-                y += sy;
-            }
         }
+        c.pixels
     }
 
     #[test]
