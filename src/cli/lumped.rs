@@ -358,8 +358,10 @@ fn write_outputs(
 /// `flipflow bench`'s figures of this command as a whole process: `flipflow lumped`
 /// on the baseline world (`worlds/baseline.ron` if the working directory has it, else
 /// the built-in default, which is the same machine), writing its four files into a
-/// temporary folder, 21 runs after one warm-up; the medians of the process's wall
-/// time and of the simulation time it reports, and their ratio.
+/// temporary folder, 21 runs after one warm-up, each followed by the same run with
+/// `--no-files`; the medians of the process's wall time, of the simulation time it
+/// reports and of the `--no-files` runs' simulation time (no writer threads beside the
+/// stepping one), and the whole process over each of the two.
 pub fn process_figures() -> anyhow::Result<Vec<crate::bench::Figure>> {
     use crate::bench::Figure;
     let exe = std::env::current_exe().context("locating the flipflow executable")?;
@@ -374,16 +376,17 @@ pub fn process_figures() -> anyhow::Result<Vec<crate::bench::Figure>> {
         w
     };
     let out = dir.join("out");
-    let mut whole = Vec::new();
-    let mut sim = Vec::new();
-    for k in 0..22 {
+    // One process: its wall time and the simulation_s of its summary.
+    let run = |files: bool| -> anyhow::Result<(f64, f64)> {
+        let mut cmd = std::process::Command::new(&exe);
+        cmd.arg("lumped").arg(&world).arg("--json");
+        if files {
+            cmd.arg("--out").arg(&out);
+        } else {
+            cmd.arg("--no-files");
+        }
         let t = Instant::now();
-        let o = std::process::Command::new(&exe)
-            .arg("lumped")
-            .arg(&world)
-            .arg("--json")
-            .arg("--out")
-            .arg(&out)
+        let o = cmd
             .stderr(std::process::Stdio::null())
             .output()
             .with_context(|| format!("running {}", exe.display()))?;
@@ -395,9 +398,16 @@ pub fn process_figures() -> anyhow::Result<Vec<crate::bench::Figure>> {
         );
         let j: serde_json::Value =
             serde_json::from_slice(&o.stdout).context("reading its JSON summary")?;
+        Ok((wall, j["simulation_s"].as_f64().unwrap_or(f64::NAN)))
+    };
+    let (mut whole, mut sim, mut bare) = (Vec::new(), Vec::new(), Vec::new());
+    for k in 0..22 {
+        let (wall, s) = run(true)?;
+        let (_, b) = run(false)?;
         if k > 0 {
             whole.push(wall);
-            sim.push(j["simulation_s"].as_f64().unwrap_or(f64::NAN));
+            sim.push(s);
+            bare.push(b);
         }
     }
     let _ = std::fs::remove_dir_all(&dir);
@@ -405,7 +415,7 @@ pub fn process_figures() -> anyhow::Result<Vec<crate::bench::Figure>> {
         v.sort_by(f64::total_cmp);
         v[v.len() / 2]
     };
-    let (w, s) = (median(&mut whole), median(&mut sim));
+    let (w, s, b) = (median(&mut whole), median(&mut sim), median(&mut bare));
     Ok(vec![
         Figure::new(
             "lumped: `flipflow lumped` baseline, whole process",
@@ -417,6 +427,18 @@ pub fn process_figures() -> anyhow::Result<Vec<crate::bench::Figure>> {
         Figure::new(
             "lumped: same, whole process / simulation",
             w / s,
+            "×",
+            "<= 2",
+        ),
+        Figure::new(
+            "lumped: same run with --no-files, its simulation_s",
+            b * 1e3,
+            "ms",
+            "",
+        ),
+        Figure::new(
+            "lumped: whole process / the --no-files simulation",
+            w / b,
             "×",
             "<= 2",
         ),
