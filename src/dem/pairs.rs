@@ -35,6 +35,19 @@
 //! 5. writes the velocity change back into the rapier bodies, which rapier then steps
 //!    with gravity and the wall contacts.
 //!
+//! [`OwnPairSettings`] can split the solve into substeps, as rapier's solver splits its
+//! step: each substep at `h = dt / substeps` takes gravity's share, warm-starts every
+//! pair and plane with the previous substep's impulses, runs its biased iterations,
+//! integrates the compact positions with those velocities, re-linearises the pairs
+//! (gaps at the moved positions along the step's normals, as rapier keeps a contact's
+//! normal over its substeps) and planes (the deck at its position at the substep's
+//! end) there and relaxes; restitution comes once, after the last
+//! substep, and a pair counts as new when it bore no impulse in any substep of the last
+//! step. The push-out shift is then the substeps' biased displacement (gravity's ramp
+//! taken out, rapier integrates gravity itself) less what the final velocity moves the
+//! particle by over the step. The defaults (one substep of four iterations) are the
+//! solver as first built; settling always uses them ([`OwnPairs::set_settling`]).
+//!
 //! Spheres need no manifold: one contact point on the line of centres, whose normal
 //! impulse exerts no torque and whose tangential effective mass is isotropic
 //! (`1 / Σ (1/m + r²/I) = 1 / Σ 3.5/m` for solid spheres). Everything runs in index
@@ -44,14 +57,18 @@ use rapier3d_f64::prelude::{
     Group, InteractionGroups, InteractionTestMode, PhysicsWorld, RigidBodyHandle, Vector,
 };
 
-use super::{MaterialTag, ParticleBed};
+use super::{MaterialTag, OwnPairSettings, ParticleBed};
 
 /// Velocity iterations of the pair solve per step.
 pub const PAIR_ITERATIONS: usize = 4;
 
 /// Whether the support planes take friction in the pair solve. Off: with it a sphere
 /// wedged in a corner leans on the planes' friction in the solve while rapier's wall
-/// contacts, which never see those impulses, let it sink into its neighbour.
+/// contacts, which never see those impulses, let it sink into its neighbour. (With
+/// the deck alone taking friction, two substeps brought the bed's observables nearer
+/// LIGGGHTS, but a small sphere wedged in a corner sank 1.2 mm into its neighbour
+/// in a settled bed, and a small pile's apex dropped 0.27 mm more than rapier's;
+/// docs/dem.md.)
 const WALL_FRICTION: bool = false;
 
 /// Skin of the pair list, in smallest radii: the list holds the pairs whose gap was
@@ -96,6 +113,8 @@ struct Pair {
     p_t: [f64; 3],
     /// Restitution target (negative: drive the separating speed to `-seed`), m/s.
     seed: f64,
+    /// Normal impulse of the step summed over its substeps, N s.
+    p_sum: f64,
 }
 
 /// The tray's deck and walls as the pair solve sees them: planes that support the
@@ -172,6 +191,11 @@ pub struct OwnPairs {
     /// Impulse and angular-velocity change the support planes gave each particle.
     wall_dv: Vec<[f64; 3]>,
     wall_dw: Vec<[f64; 3]>,
+    /// The settings asked for, and those of the present step (the defaults while
+    /// settling, see [`OwnPairs::set_settling`]).
+    configured: OwnPairSettings,
+    settings: OwnPairSettings,
+    settling: bool,
 }
 
 /// What the last [`OwnPairs::apply`] found, for tests and diagnostics.
@@ -282,7 +306,25 @@ impl OwnPairs {
             walls_previous: Vec::new(),
             wall_dv: vec![[0.0; 3]; n],
             wall_dw: vec![[0.0; 3]; n],
+            configured: OwnPairSettings::default(),
+            settings: OwnPairSettings::default(),
+            settling: false,
         }
+    }
+
+    /// The same solver stepping with `settings` (substeps and iterations per substep).
+    pub fn with_settings(mut self, settings: OwnPairSettings) -> Self {
+        self.configured = settings;
+        self
+    }
+
+    /// While `settling`, solve with the default settings (one solve of four
+    /// iterations) whatever was configured: at the settling's
+    /// coarse step (1e-3 s) two substeps of one iteration leave a small sphere wedged
+    /// in a corner of the walls millimetres deep in its neighbour, which the run does
+    /// not free (docs/dem.md).
+    pub fn set_settling(&mut self, settling: bool) {
+        self.settling = settling;
     }
 
     /// Solve the particle pairs of the coming step of `world` (its `dt`, gravity and
@@ -297,8 +339,15 @@ impl OwnPairs {
         if n == 0 {
             return;
         }
+        self.settings = if self.settling {
+            OwnPairSettings::default()
+        } else {
+            self.configured
+        };
         let ip = world.integration_parameters;
-        let h = ip.dt;
+        let dt = ip.dt;
+        let substeps = self.settings.substeps.max(1);
+        let h = dt / substeps as f64;
         let g = [world.gravity.x, world.gravity.y, world.gravity.z];
         let mut vmax: f64 = 0.0;
         let mut moved: f64 = 0.0;
@@ -310,6 +359,8 @@ impl OwnPairs {
             self.ang0[k] = [w.x, w.y, w.z];
             self.vel[k] = [v.x + g[0] * h, v.y + g[1] * h, v.z + g[2] * h];
             self.ang[k] = self.ang0[k];
+            self.wall_dv[k] = [0.0; 3];
+            self.wall_dw[k] = [0.0; 3];
             vmax = vmax.max(dot(self.vel[k], self.vel[k]));
             let d = [
                 self.pos[k][0] - self.anchor[k][0],
@@ -322,49 +373,83 @@ impl OwnPairs {
         // the fastest two particles close in one step; the list holds every pair within
         // the skin of the last rebuild, so it is rebuilt once two particles may have
         // closed the rest of the skin since.
-        let reach = ip.prediction_distance() + 2.0 * vmax.sqrt() * h;
+        let reach = ip.prediction_distance() + 2.0 * vmax.sqrt() * dt;
         if !self.built || 2.0 * moved.sqrt() + reach > self.skin {
             self.rebuild((self.skin).max(2.0 * reach));
         }
-        self.prepare(reach, h);
+        self.prepare(reach, dt);
         self.prepare_walls(reach, deck);
-        let erp_inv_dt = ip.contact_softness.erp_inv_dt(h);
-        let cfm = ip.contact_softness.cfm_factor(h);
-        let max_corr = ip.max_corrective_velocity();
         let biased = Softness {
             h,
-            erp_inv_dt,
-            cfm,
-            max_corr,
+            erp_inv_dt: ip.contact_softness.erp_inv_dt(h),
+            cfm: ip.contact_softness.cfm_factor(h),
+            max_corr: ip.max_corrective_velocity(),
         };
-        for _ in 0..PAIR_ITERATIONS {
-            for a in 0..self.active.len() {
-                self.solve_pair(self.active[a] as usize, &biased);
-            }
-            for c in 0..self.walls.len() {
-                self.solve_wall(c, &biased);
-            }
-        }
-        // What the pair impulses' push-out moves the particles by (the velocity of the
-        // biased solve, less the planes'), before the unbiased relaxation takes the
-        // push-out velocity off again (rapier's substep: solve, integrate, relax).
-        for k in 0..n {
-            for a in 0..3 {
-                self.shift[k][a] = self.vel[k][a] - self.wall_dv[k][a];
-            }
-        }
         let relax = Softness {
             h,
             erp_inv_dt: 0.0,
             cfm: 1.0,
             max_corr: 0.0,
         };
-        for _ in 0..PAIR_RELAXATIONS {
-            for a in 0..self.active.len() {
-                self.solve_pair(self.active[a] as usize, &relax);
+        for s in 0..substeps {
+            if s > 0 {
+                // The next substep: gravity's share, then last substep's impulses as
+                // the warm start (rapier's substep: velocity increment, update, warm
+                // start, solve).
+                for k in 0..n {
+                    axpy(&mut self.vel[k], h, g);
+                }
+                self.warm_start();
             }
-            for c in 0..self.walls.len() {
-                self.solve_wall(c, &relax);
+            for _ in 0..self.settings.iterations {
+                for a in 0..self.active.len() {
+                    self.solve_pair(self.active[a] as usize, &biased);
+                }
+                for c in 0..self.walls.len() {
+                    self.solve_wall(c, &biased);
+                }
+            }
+            // What the pair impulses' push-out moves the particles by (the velocity of
+            // the biased solve, less the planes'), before the unbiased relaxation takes
+            // the push-out velocity off again (rapier's substep: solve, integrate,
+            // relax). Over several substeps the sum of the substeps' biased velocities,
+            // gravity's ramp taken out (rapier integrates gravity itself).
+            if substeps == 1 {
+                for k in 0..n {
+                    for a in 0..3 {
+                        self.shift[k][a] = self.vel[k][a] - self.wall_dv[k][a];
+                    }
+                }
+            } else {
+                let ramp = h * (substeps - s - 1) as f64;
+                for k in 0..n {
+                    for a in 0..3 {
+                        let v = self.vel[k][a] - self.wall_dv[k][a] + g[a] * ramp;
+                        self.shift[k][a] = if s == 0 { v } else { self.shift[k][a] + v };
+                    }
+                }
+                // Integrate the compact positions with the biased velocities and
+                // re-linearise the pairs and planes there: the relaxation and the next
+                // substep see the moved particles.
+                for k in 0..n {
+                    let v = self.vel[k];
+                    axpy(&mut self.pos[k], h, v);
+                }
+                let top = deck.map(|d| d.top_y_m + d.speed_m_s * h * (s + 1) as f64);
+                self.relinearise(top);
+            }
+            for _ in 0..PAIR_RELAXATIONS {
+                for a in 0..self.active.len() {
+                    self.solve_pair(self.active[a] as usize, &relax);
+                }
+                for c in 0..self.walls.len() {
+                    self.solve_wall(c, &relax);
+                }
+            }
+            for a in 0..self.active.len() {
+                let c = self.active[a] as usize;
+                let pr = &mut self.pairs[c];
+                pr.p_sum = if s == 0 { pr.p_n } else { pr.p_sum + pr.p_n };
             }
         }
         for a in 0..self.active.len() {
@@ -376,28 +461,99 @@ impl OwnPairs {
                 self.ang[k][a] -= self.wall_dw[k][a];
             }
         }
+        let ns = substeps as f64;
         for k in 0..n {
             let dv = [
-                self.vel[k][0] - g[0] * h - self.vel0[k][0],
-                self.vel[k][1] - g[1] * h - self.vel0[k][1],
-                self.vel[k][2] - g[2] * h - self.vel0[k][2],
+                self.vel[k][0] - g[0] * dt - self.vel0[k][0],
+                self.vel[k][1] - g[1] * dt - self.vel0[k][1],
+                self.vel[k][2] - g[2] * dt - self.vel0[k][2],
             ];
             if dv == [0.0; 3] && self.ang[k] == self.ang0[k] {
                 continue;
             }
             let b = &mut world.bodies[self.bodies[k]];
             let (v, w) = (self.vel0[k], self.ang[k]);
-            let dx = [
-                (self.shift[k][0] - self.vel[k][0]) * h,
-                (self.shift[k][1] - self.vel[k][1]) * h,
-                (self.shift[k][2] - self.vel[k][2]) * h,
-            ];
+            let dx = if substeps == 1 {
+                [
+                    (self.shift[k][0] - self.vel[k][0]) * h,
+                    (self.shift[k][1] - self.vel[k][1]) * h,
+                    (self.shift[k][2] - self.vel[k][2]) * h,
+                ]
+            } else {
+                [
+                    (self.shift[k][0] - ns * self.vel[k][0]) * h,
+                    (self.shift[k][1] - ns * self.vel[k][1]) * h,
+                    (self.shift[k][2] - ns * self.vel[k][2]) * h,
+                ]
+            };
             if dx != [0.0; 3] {
-                let p = self.pos[k];
-                b.set_translation(Vector::new(p[0] + dx[0], p[1] + dx[1], p[2] + dx[2]), true);
+                let p = b.translation();
+                b.set_translation(Vector::new(p.x + dx[0], p.y + dx[1], p.z + dx[2]), true);
             }
             b.set_linvel(Vector::new(v[0] + dv[0], v[1] + dv[1], v[2] + dv[2]), true);
             b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
+        }
+    }
+
+    /// The active pairs' and the planes' gaps at the present compact positions (the
+    /// deck's top face at `deck_top`), along the step's normals.
+    fn relinearise(&mut self, deck_top: Option<f64>) {
+        for a in 0..self.active.len() {
+            let c = self.active[a] as usize;
+            let (i, j) = (self.pairs[c].i as usize, self.pairs[c].j as usize);
+            let d = [
+                self.pos[j][0] - self.pos[i][0],
+                self.pos[j][1] - self.pos[i][1],
+                self.pos[j][2] - self.pos[i][2],
+            ];
+            // The normal stays the step's (as rapier's does over its substeps): the gap
+            // is the separation along it.
+            let pr = &mut self.pairs[c];
+            pr.gap = dot(d, pr.n) - self.radius[i] - self.radius[j];
+        }
+        let Some(s) = self.supports else {
+            return;
+        };
+        for c in 0..self.walls.len() {
+            let w = self.walls[c];
+            let k = w.k as usize;
+            let p = self.pos[k];
+            let centre_gap = match w.side {
+                0 => p[1] - deck_top.unwrap_or(p[1]),
+                1 => p[2] + s.half_width_m,
+                2 => s.half_width_m - p[2],
+                3 => p[0] + s.half_length_m,
+                _ => s.half_length_m - p[0],
+            };
+            self.walls[c].gap = centre_gap - self.radius[k];
+        }
+    }
+
+    /// Apply the active pairs' and the planes' impulses again (the warm start of a
+    /// substep after the first).
+    fn warm_start(&mut self) {
+        for a in 0..self.active.len() {
+            let c = self.active[a] as usize;
+            let pr = self.pairs[c];
+            let p = [
+                pr.p_n * pr.n[0] + pr.p_t[0],
+                pr.p_n * pr.n[1] + pr.p_t[1],
+                pr.p_n * pr.n[2] + pr.p_t[2],
+            ];
+            if p != [0.0; 3] {
+                self.push(c, p);
+            }
+        }
+        for c in 0..self.walls.len() {
+            let w = self.walls[c];
+            let p = [
+                w.p_n * w.n[0] + w.p_t[0],
+                w.p_n * w.n[1] + w.p_t[1],
+                w.p_n * w.n[2] + w.p_t[2],
+            ];
+            if p != [0.0; 3] {
+                self.push_wall(c, p);
+            }
         }
     }
 
@@ -512,9 +668,9 @@ impl OwnPairs {
                 {
                     old += 1;
                 }
-                let (p_n, p_t) = match self.previous.get(old) {
-                    Some(q) if (q.i, q.j) == key => (q.p_n, q.p_t),
-                    _ => (0.0, [0.0; 3]),
+                let (p_n, p_t, p_sum) = match self.previous.get(old) {
+                    Some(q) if (q.i, q.j) == key => (q.p_n, q.p_t, q.p_sum),
+                    _ => (0.0, [0.0; 3], 0.0),
                 };
                 let (ri, rj) = (self.radius[i], self.radius[j as usize]);
                 let imsum = self.inv_mass[i] + self.inv_mass[j as usize];
@@ -530,6 +686,7 @@ impl OwnPairs {
                     p_n,
                     p_t,
                     seed: 0.0,
+                    p_sum,
                 });
             }
         }
@@ -540,6 +697,7 @@ impl OwnPairs {
     /// active ones, warm-started with last step's impulses (the tangential one
     /// projected onto the new tangent plane); the others forget theirs.
     fn prepare(&mut self, reach: f64, h: f64) {
+        let substeps = self.settings.substeps.max(1);
         self.active.clear();
         for c in 0..self.pairs.len() {
             let (i, j) = (self.pairs[c].i as usize, self.pairs[c].j as usize);
@@ -554,6 +712,7 @@ impl OwnPairs {
             if gap >= reach || dist <= 0.0 {
                 pr.p_n = 0.0;
                 pr.p_t = [0.0; 3];
+                pr.p_sum = 0.0;
                 continue;
             }
             let nrm = scaled(1.0 / dist, d);
@@ -569,7 +728,14 @@ impl OwnPairs {
                 ],
                 nrm,
             );
-            pr.seed = if pr.p_n == 0.0 && vn0 < 0.0 && gap + vn0 * h < 0.0 {
+            // With substeps "no impulse" is over the whole last step (rapier's rule: a
+            // contact is new if it bore no load), not its last substep's impulse.
+            let unloaded = if substeps == 1 {
+                pr.p_n == 0.0
+            } else {
+                pr.p_sum == 0.0
+            };
+            pr.seed = if unloaded && vn0 < 0.0 && gap + vn0 * h < 0.0 {
                 self.restitution * vn0
             } else {
                 0.0
@@ -599,10 +765,6 @@ impl OwnPairs {
     fn prepare_walls(&mut self, reach: f64, deck: Option<DeckMotion>) {
         std::mem::swap(&mut self.walls, &mut self.walls_previous);
         self.walls.clear();
-        for k in 0..self.wall_dv.len() {
-            self.wall_dv[k] = [0.0; 3];
-            self.wall_dw[k] = [0.0; 3];
-        }
         let (Some(s), Some(d)) = (self.supports, deck) else {
             return;
         };
@@ -777,13 +939,16 @@ impl OwnPairs {
     /// took a normal impulse leaves at `e` times its approach speed (rigidly).
     fn solve_restitution(&mut self, c: usize) {
         let pr = self.pairs[c];
-        if !(pr.seed < 0.0 && pr.p_n > 0.0) {
+        if !(pr.seed < 0.0 && pr.p_sum > 0.0) {
             return;
         }
         let vn = dot(self.relative_velocity(c), pr.n);
         let p_n = (pr.p_n - pr.m_n * (vn + pr.seed)).max(0.0);
         let dp = p_n - pr.p_n;
         self.pairs[c].p_n = p_n;
+        if self.settings.substeps > 1 {
+            self.pairs[c].p_sum += dp;
+        }
         if dp != 0.0 {
             self.push(c, scaled(dp, pr.n));
         }

@@ -284,7 +284,7 @@ impl Tray {
                 .map(|t| bed.table.friction_of(MaterialTag::Particle, t)),
         };
         let own_pairs = (p.pair_contacts == PairContacts::Own)
-            .then(|| OwnPairs::new(&mut world, &bed, Some(supports)));
+            .then(|| OwnPairs::new(&mut world, &bed, Some(supports)).with_settings(p.own_pairs));
         Ok(Self {
             world,
             bed,
@@ -315,15 +315,22 @@ impl Tray {
 
     /// Let the spawned bed fall onto the still deck for `duration_s` with time step
     /// `dt_s` (coarser than the run's is fine for settling) before the run starts; the
-    /// run clock does not advance and the deck stays where it is. Returns the largest
-    /// particle speed at the end, m/s.
+    /// run clock does not advance and the deck stays where it is. Our own particle
+    /// pairs settle with their default settings ([`OwnPairs::set_settling`]). Returns
+    /// the largest particle speed at the end, m/s.
     pub fn settle(&mut self, duration_s: f64, dt_s: f64) -> f64 {
         let run_dt = self.world.integration_parameters.dt;
         self.world.integration_parameters.dt = dt_s;
+        if let Some(own) = &mut self.own_pairs {
+            own.set_settling(true);
+        }
         let y = self.deck_y_m(self.time_s());
         for _ in 0..(duration_s / dt_s).ceil() as u64 {
             self.world.bodies[self.deck].set_next_kinematic_translation(Vector::new(0.0, y, 0.0));
             self.step_rapier(y, y);
+        }
+        if let Some(own) = &mut self.own_pairs {
+            own.set_settling(false);
         }
         self.world.integration_parameters.dt = run_dt;
         self.bed

@@ -31,8 +31,8 @@ pub use machine::{
 pub use overrides::overridden;
 pub use panel::{IdentifyConfig, POLYURETHANE_DENSITY_KG_M3, PanelChainConfig};
 pub use particles::{
-    DEFAULT_RESTITUTION, FrictionPairs, PAPER_APERTURE_SHORT_M, PAPER_DENSITY_KG_M3,
-    PAPER_FRICTION_PARTICLE_BAFFLE, PAPER_FRICTION_PARTICLE_PANEL,
+    DEFAULT_RESTITUTION, FrictionPairs, OwnPairSettings, PAPER_APERTURE_SHORT_M,
+    PAPER_DENSITY_KG_M3, PAPER_FRICTION_PARTICLE_BAFFLE, PAPER_FRICTION_PARTICLE_PANEL,
     PAPER_FRICTION_PARTICLE_PARTICLE, PAPER_PANEL_SPAN_M, PAPER_PANEL_WIDTH_M,
     PAPER_PARTICLE_COUNT, PAPER_RADII_M, PairContacts, PairwiseMode, ParticlesConfig, SizeClass,
     SpawnRegion,
@@ -188,6 +188,25 @@ impl Scenario {
         }
         if let Some(t) = &self.tray {
             t.validate(&v)?;
+        }
+        for (field, value) in [
+            (
+                "particles.own_pairs.substeps",
+                self.particles.own_pairs.substeps,
+            ),
+            (
+                "particles.own_pairs.iterations",
+                self.particles.own_pairs.iterations,
+            ),
+        ] {
+            if value == 0 {
+                return Err(ScenarioError::Invalid {
+                    file: self.origin(),
+                    field: field.to_string(),
+                    value: "0".to_string(),
+                    reason: "must be at least 1".to_string(),
+                });
+            }
         }
         if self.particles.pair_contacts == PairContacts::Own && self.particles.count > 0 {
             let one_f64_tray = self

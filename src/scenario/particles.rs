@@ -116,6 +116,8 @@ pub struct ParticlesConfig {
     /// Who solves the particle–particle contacts: rapier (default) or flipflow's own
     /// pair solver (`crate::dem::OwnPairs`; the tray world only).
     pub pair_contacts: PairContacts,
+    /// How our own pair solver steps (`pair_contacts: Own` only).
+    pub own_pairs: OwnPairSettings,
     /// Where particles are spawned.
     pub spawn: SpawnRegion,
     /// Screening cut size, m: particles with a diameter below it are undersize.
@@ -138,6 +140,7 @@ impl Default for ParticlesConfig {
             restitution: DEFAULT_RESTITUTION,
             pairwise: PairwiseMode::default(),
             pair_contacts: PairContacts::default(),
+            own_pairs: OwnPairSettings::default(),
             spawn: SpawnRegion::default(),
             cut_size_m: PAPER_APERTURE_SHORT_M,
         }
@@ -284,6 +287,30 @@ pub enum PairwiseMode {
     Auto,
     /// Always the contact-modification hook ([`PairwiseMaterials`](crate::dem::PairwiseMaterials)).
     Hooks,
+}
+
+/// How our own pair solver (`pair_contacts: Own`) steps: `substeps` pair solves per
+/// step, each at `dt / substeps` and re-linearised at the positions the previous one
+/// moved the particles to, with `iterations` biased Gauss–Seidel iterations each
+/// (then one unbiased relaxation). The defaults (1 and 4) are the solver as first
+/// measured; 2 and 1 is rapier's substep structure, nearer LIGGGHTS (docs/dem.md).
+/// Settling ([`crate::dem::Tray::settle`]) always uses the defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OwnPairSettings {
+    /// Pair solves per step (at least 1).
+    pub substeps: usize,
+    /// Biased velocity iterations per substep (at least 1).
+    pub iterations: usize,
+}
+
+impl Default for OwnPairSettings {
+    fn default() -> Self {
+        Self {
+            substeps: 1,
+            iterations: crate::dem::PAIR_ITERATIONS,
+        }
+    }
 }
 
 /// Who solves the particle–particle contacts.

@@ -5,8 +5,8 @@
 //! rapier's, and the scenario refuses `Own` where it is not stepped.
 
 use flipflow::dem::{
-    MaterialTag, OwnPairs, PairContacts, ParticleBed, ParticlesConfig, SpawnedParticle, Tray,
-    TrayConfig, particle_body, particle_world,
+    MaterialTag, OwnPairSettings, OwnPairs, PairContacts, ParticleBed, ParticlesConfig,
+    SpawnedParticle, Tray, TrayConfig, particle_body, particle_world,
 };
 use flipflow::scenario::Scenario;
 use rapier3d_f64::prelude::{ColliderBuilder, Vector};
@@ -19,9 +19,27 @@ fn own(count: usize) -> ParticlesConfig {
     }
 }
 
+/// Two substeps of one biased iteration each (rapier's substep structure).
+const SUBSTEPS: OwnPairSettings = OwnPairSettings {
+    substeps: 2,
+    iterations: 1,
+};
+
+/// The settings the tests run the solver with: the defaults and two substeps.
+fn settings() -> [OwnPairSettings; 2] {
+    [OwnPairSettings::default(), SUBSTEPS]
+}
+
+fn own_with(count: usize, settings: OwnPairSettings) -> ParticlesConfig {
+    ParticlesConfig {
+        own_pairs: settings,
+        ..own(count)
+    }
+}
+
 /// Positions and velocities (as bits) after settling and 300 vibrated steps.
-fn run_bits(seed: u64) -> Vec<u64> {
-    let mut t = Tray::new(&own(150), &TrayConfig::default(), seed).unwrap();
+fn run_bits(seed: u64, settings: OwnPairSettings) -> Vec<u64> {
+    let mut t = Tray::new(&own_with(150, settings), &TrayConfig::default(), seed).unwrap();
     t.settle(0.1, 1e-3);
     t.run(300, 10);
     let mut bits = Vec::new();
@@ -38,10 +56,15 @@ fn run_bits(seed: u64) -> Vec<u64> {
 
 #[test]
 fn own_pairs_are_bitwise_deterministic() {
-    let a = run_bits(7);
-    assert_eq!(a.len(), 150 * 6);
-    assert_eq!(a, run_bits(7));
-    assert_ne!(a, run_bits(8));
+    let mut runs = Vec::new();
+    for settings in settings() {
+        let a = run_bits(7, settings);
+        assert_eq!(a.len(), 150 * 6);
+        assert_eq!(a, run_bits(7, settings), "{settings:?}");
+        assert_ne!(a, run_bits(8, settings), "{settings:?}");
+        runs.push(a);
+    }
+    assert_ne!(runs[0], runs[1], "the substeps change nothing");
 }
 
 /// Mean and largest overlap of the touching particle pairs (brute force over the
@@ -79,39 +102,44 @@ fn a_settled_bed_does_not_sink_into_itself_or_through_the_deck() {
         amplitude_m: 0.0,
         ..TrayConfig::default()
     };
-    let mut t = Tray::new(&own(800), &still, 1).unwrap();
-    t.settle(0.35, 1e-3);
-    t.run(500, 100);
-    let ip = t.world.integration_parameters;
-    let allowed = ip.allowed_linear_error();
-    let (mean, max, lowest) = overlaps(&t);
     let mut rapier = Tray::new(&ParticlesConfig::paper(), &still, 1).unwrap();
     rapier.settle(0.35, 1e-3);
     rapier.run(500, 100);
     let (r_mean, r_max, _) = overlaps(&rapier);
-    assert!(
-        mean < allowed,
-        "own: mean overlap {mean:e} m over the allowed error {allowed:e} (rapier: {r_mean:e})"
-    );
-    assert!(
-        max < 0.25 * 4.5e-3,
-        "own: largest overlap {max:e} m (rapier: {r_max:e})"
-    );
-    eprintln!(
-        "settled overlaps, own: mean {mean:e} m, max {max:e} m; rapier: mean {r_mean:e} m, max {r_max:e} m"
-    );
-    assert!(
-        lowest > -2.0 * allowed,
-        "a sphere sinks {lowest:e} m into the deck"
-    );
-    assert_eq!(t.screening.passed_total(), 0);
-    let s = t.own_pairs.as_ref().unwrap().stats();
-    assert!(s.touching > 400, "{s:?}: the bed's contacts are ours");
+    for settings in settings() {
+        let mut t = Tray::new(&own_with(800, settings), &still, 1).unwrap();
+        t.settle(0.35, 1e-3);
+        t.run(500, 100);
+        let ip = t.world.integration_parameters;
+        let allowed = ip.allowed_linear_error();
+        let (mean, max, lowest) = overlaps(&t);
+        assert!(
+            mean < allowed,
+            "{settings:?}: mean overlap {mean:e} m over the allowed error {allowed:e} \
+             (rapier: {r_mean:e})"
+        );
+        assert!(
+            max < 0.25 * 4.5e-3,
+            "{settings:?}: largest overlap {max:e} m (rapier: {r_max:e})"
+        );
+        eprintln!(
+            "settled overlaps, own {settings:?}: mean {mean:e} m, max {max:e} m; \
+             rapier: mean {r_mean:e} m, max {r_max:e} m"
+        );
+        assert!(
+            lowest > -2.0 * allowed,
+            "{settings:?}: a sphere sinks {lowest:e} m into the deck"
+        );
+        assert_eq!(t.screening.passed_total(), 0);
+        let s = t.own_pairs.as_ref().unwrap().stats();
+        assert!(s.touching > 400, "{s:?}: the bed's contacts are ours");
+    }
 }
 
 /// Two free spheres without gravity: `b` moves at `v` (m/s) towards `a` at rest, offset
 /// sideways by `offset_m`; returns the spheres' masses and final velocities.
 fn impact(
+    settings: OwnPairSettings,
     restitution: f64,
     friction: f64,
     v: [f64; 3],
@@ -147,7 +175,7 @@ fn impact(
         });
     }
     world.bodies[bed.bodies[1]].set_linvel(Vector::new(v[0], v[1], v[2]), true);
-    let mut pairs = OwnPairs::new(&mut world, &bed, None);
+    let mut pairs = OwnPairs::new(&mut world, &bed, None).with_settings(settings);
     for _ in 0..400 {
         pairs.apply(&mut world, None);
         world.step();
@@ -162,22 +190,27 @@ fn impact(
 
 #[test]
 fn a_head_on_impact_gives_the_restitution() {
-    for e in [0.3, 0.5, 0.8] {
-        let (m, [va, vb]) = impact(e, 0.45, [1.0, 0.0, 0.0], 0.0);
-        let ratio = (va[0] - vb[0]) / 1.0;
+    for settings in settings() {
+        for e in [0.3, 0.5, 0.8] {
+            let (m, [va, vb]) = impact(settings, e, 0.45, [1.0, 0.0, 0.0], 0.0);
+            let ratio = (va[0] - vb[0]) / 1.0;
+            assert!(
+                (ratio - e).abs() < 0.03 * e,
+                "{settings:?}, e = {e}: rebound/impact {ratio}"
+            );
+            let p = m[0] * va[0] + m[1] * vb[0];
+            assert!(
+                (p - m[1]).abs() < 1e-9 * m[1],
+                "{settings:?}: momentum {p} against {}",
+                m[1]
+            );
+        }
+        let (_, [va, vb]) = impact(settings, 0.0, 0.45, [1.0, 0.0, 0.0], 0.0);
         assert!(
-            (ratio - e).abs() < 0.03 * e,
-            "e = {e}: rebound/impact {ratio}"
-        );
-        let p = m[0] * va[0] + m[1] * vb[0];
-        assert!(
-            (p - m[1]).abs() < 1e-9 * m[1],
-            "momentum {p} against {}",
-            m[1]
+            (va[0] - vb[0]).abs() < 0.01,
+            "{settings:?}, e = 0 bounces: {va:?} {vb:?}"
         );
     }
-    let (_, [va, vb]) = impact(0.0, 0.45, [1.0, 0.0, 0.0], 0.0);
-    assert!((va[0] - vb[0]).abs() < 0.01, "e = 0 bounces: {va:?} {vb:?}");
 }
 
 #[test]
@@ -186,23 +219,25 @@ fn a_sliding_impact_takes_the_coulomb_friction() {
     // tangential impulse is μ times the normal one.
     // Without restitution: rapier's end-of-step bounce (ours too) adds normal impulse
     // after the friction is found.
-    for mu in [0.0, 0.45, 0.8] {
-        let (m, [va, _]) = impact(0.0, mu, [1.0, 0.0, 5.0], 0.0);
-        let (pn, pt) = (m[0] * va[0], m[0] * va[2]);
-        assert!(pn > 0.0);
-        assert!(
-            (pt - mu * pn).abs() < 0.02 * pn,
-            "μ = {mu}: tangential {pt} against μ × normal {}",
-            mu * pn
-        );
+    for settings in settings() {
+        for mu in [0.0, 0.45, 0.8] {
+            let (m, [va, _]) = impact(settings, 0.0, mu, [1.0, 0.0, 5.0], 0.0);
+            let (pn, pt) = (m[0] * va[0], m[0] * va[2]);
+            assert!(pn > 0.0);
+            assert!(
+                (pt - mu * pn).abs() < 0.02 * pn,
+                "{settings:?}, μ = {mu}: tangential {pt} against μ × normal {}",
+                mu * pn
+            );
+        }
     }
 }
 
 /// Four 7.5 mm spheres, three on the still deck 0.2 mm apart and one on top, after
 /// 1 s: the largest speed and the apex's drop, m.
-fn pile(pairs: PairContacts) -> (f64, f64) {
+fn pile(pairs: PairContacts, settings: OwnPairSettings) -> (f64, f64) {
     let r = 7.5e-3;
-    let mut config = own(4);
+    let mut config = own_with(4, settings);
     config.pair_contacts = pairs;
     config.size_classes = vec![flipflow::dem::SizeClass {
         radius_m: r,
@@ -238,20 +273,24 @@ fn pile(pairs: PairContacts) -> (f64, f64) {
 
 #[test]
 fn a_small_pile_comes_to_rest() {
-    let (speed, drop) = pile(PairContacts::Own);
-    let (r_speed, r_drop) = pile(PairContacts::Rapier);
-    eprintln!("pile: own {speed} m/s, drop {drop} m; rapier {r_speed} m/s, drop {r_drop} m");
-    // The base spheres roll apart a little under the apex in both (no rolling
-    // resistance); ours must hold the apex at least as well as rapier's, within 0.2 mm.
-    assert!(speed < 1e-3, "still moving at {speed} m/s");
+    let (r_speed, r_drop) = pile(PairContacts::Rapier, OwnPairSettings::default());
     assert!(
         r_speed < 1e-3,
         "rapier's pile still moving at {r_speed} m/s"
     );
-    assert!(
-        drop < r_drop + 2e-4,
-        "the top sphere sinks {drop} m (rapier: {r_drop} m)"
-    );
+    for settings in settings() {
+        let (speed, drop) = pile(PairContacts::Own, settings);
+        eprintln!(
+            "pile: own {settings:?} {speed} m/s, drop {drop} m; rapier {r_speed} m/s, drop {r_drop} m"
+        );
+        // The base spheres roll apart a little under the apex in both (no rolling
+        // resistance); ours must hold the apex at least as well as rapier's, within 0.2 mm.
+        assert!(speed < 1e-3, "{settings:?}: still moving at {speed} m/s");
+        assert!(
+            drop < r_drop + 2e-4,
+            "{settings:?}: the top sphere sinks {drop} m (rapier: {r_drop} m)"
+        );
+    }
 }
 
 #[test]
@@ -278,5 +317,21 @@ fn own_pairs_are_refused_outside_the_one_world_f64_tray() {
     assert_eq!(
         Scenario::default().particles.pair_contacts,
         PairContacts::Rapier
+    );
+    for field in ["substeps", "iterations"] {
+        let e = Scenario::from_ron_str(
+            &format!(
+                "(particles: (count: 10, pair_contacts: Own, own_pairs: ({field}: 0)), tray: ())"
+            ),
+            "<test>",
+        )
+        .and_then(|s| s.validate().map(|_| s))
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains(&format!("particles.own_pairs.{field}")), "{e}");
+    }
+    assert_eq!(
+        Scenario::default().particles.own_pairs,
+        OwnPairSettings::default()
     );
 }
