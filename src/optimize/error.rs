@@ -2,7 +2,7 @@
 //! problem output (from a run). Each carries the offending value.
 //!
 //! ## References
-//! - argmin's `#[non_exhaustive]` error enums (see STYLE.md): errors carry data.
+//! - argmin's `#[non_exhaustive]` error enums: errors carry data.
 
 /// What can go wrong configuring or running [`crate::optimize::Nsga2`].
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
