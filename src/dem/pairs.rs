@@ -252,6 +252,15 @@ fn coulomb(p_t: [f64; 3], m_t: f64, v: [f64; 3], n: [f64; 3], limit: f64) -> ([f
     (pt, [pt[0] - p_t[0], pt[1] - p_t[1], pt[2] - p_t[2]])
 }
 
+/// The impulse of a contact: `p_n` along its normal `n` plus its tangential `p_t`.
+fn contact_impulse(p_n: f64, n: [f64; 3], p_t: [f64; 3]) -> [f64; 3] {
+    [
+        p_n * n[0] + p_t[0],
+        p_n * n[1] + p_t[1],
+        p_n * n[2] + p_t[2],
+    ]
+}
+
 fn scaled(a: f64, x: [f64; 3]) -> [f64; 3] {
     [a * x[0], a * x[1], a * x[2]]
 }
@@ -535,22 +544,14 @@ impl OwnPairs {
         for a in 0..self.active.len() {
             let c = self.active[a] as usize;
             let pr = self.pairs[c];
-            let p = [
-                pr.p_n * pr.n[0] + pr.p_t[0],
-                pr.p_n * pr.n[1] + pr.p_t[1],
-                pr.p_n * pr.n[2] + pr.p_t[2],
-            ];
+            let p = contact_impulse(pr.p_n, pr.n, pr.p_t);
             if p != [0.0; 3] {
                 self.push(c, p);
             }
         }
         for c in 0..self.walls.len() {
             let w = self.walls[c];
-            let p = [
-                w.p_n * w.n[0] + w.p_t[0],
-                w.p_n * w.n[1] + w.p_t[1],
-                w.p_n * w.n[2] + w.p_t[2],
-            ];
+            let p = contact_impulse(w.p_n, w.n, w.p_t);
             if p != [0.0; 3] {
                 self.push_wall(c, p);
             }
@@ -749,11 +750,7 @@ impl OwnPairs {
             ];
             let (pn, pt) = (pr.p_n, pr.p_t);
             self.active.push(c as u32);
-            let p = [
-                pn * nrm[0] + pt[0],
-                pn * nrm[1] + pt[1],
-                pn * nrm[2] + pt[2],
-            ];
+            let p = contact_impulse(pn, nrm, pt);
             if p != [0.0; 3] {
                 self.push(c, p);
             }
@@ -818,11 +815,7 @@ impl OwnPairs {
                     p_t,
                 });
                 let c = self.walls.len() - 1;
-                let imp = [
-                    p_n * n[0] + p_t[0],
-                    p_n * n[1] + p_t[1],
-                    p_n * n[2] + p_t[2],
-                ];
+                let imp = contact_impulse(p_n, n, p_t);
                 if imp != [0.0; 3] {
                     self.push_wall(c, imp);
                 }
