@@ -39,7 +39,9 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     // pairs, and the f32 world, ~5 CPU-minutes); --full adds 12 800.
     // Likewise the default screen deck at steady state (`--only screen`, ~3 wall-minutes:
     // 7 s simulated to reach it), and the loaded machine at 800 particles on the x-only
-    // and the 3D frames (`--only machine-3d`, ~20 wall-seconds).
+    // and the 3D frames (`--only machine-3d`, ~20 wall-seconds), and the loaded machine
+    // with our own particle pairs against rapier's at 800 and 3 200 (`--only
+    // machine-own`, ~4 CPU-minutes; --full adds 12 800).
     let groups: Vec<Group> = match args.only.as_deref() {
         Some("dem-steady") if !args.full => vec![("dem-steady", || {
             Ok(crate::dem::bench::steady_figures(
@@ -52,6 +54,9 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         Some("machine-3d") if !args.full => {
             vec![("machine-3d", crate::machine::bench::frames_3d_figures)]
         }
+        Some("machine-own") if !args.full => vec![("machine-own", || {
+            crate::machine::bench::own_pairs_figures(&crate::machine::bench::OWN_PAIR_COUNTS)
+        })],
         _ => groups,
     };
     // Long benchmarks (minutes on two cores) run only with --full.
@@ -65,6 +70,11 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         }),
         ("panel", || Ok(crate::panel::bench_figures())),
         ("machine", crate::machine::bench_figures),
+        ("machine-own", || {
+            let mut counts = crate::machine::bench::OWN_PAIR_COUNTS.to_vec();
+            counts.push(12_800);
+            crate::machine::bench::own_pairs_figures(&counts)
+        }),
         ("screen", crate::screen_deck::bench::bench_figures),
     ];
     // The largest workload: the loaded machine's 12 800 particles with --full.

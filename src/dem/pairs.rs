@@ -35,6 +35,13 @@
 //! 5. writes the velocity change back into the rapier bodies, which rapier then steps
 //!    with gravity and the wall contacts.
 //!
+//! On the panel deck (the loaded machine, the identification rig) the supports are
+//! rapier's own contacts of the particles ([`OwnPairs::on_rapier_contacts`]), and they
+//! are kept ([`OwnPairs::keeping_supports`]): their impulses, with friction and
+//! restitution, stay in the particles, the panel segments take the reactions as free
+//! bodies whose velocities are predicted with what their joints did over the last
+//! step, and rapier's contacts remain as the backstop.
+//!
 //! [`OwnPairSettings`] can split the solve into substeps, as rapier's solver splits its
 //! step: each substep at `h = dt / substeps` takes gravity's share, warm-starts every
 //! pair and plane with the previous substep's impulses, runs its biased iterations,
@@ -54,7 +61,8 @@
 //! order: the same input gives bit-identical output.
 
 use rapier3d_f64::prelude::{
-    Group, InteractionGroups, InteractionTestMode, PhysicsWorld, RigidBodyHandle, Vector,
+    ColliderHandle, Group, InteractionGroups, InteractionTestMode, PhysicsWorld, RigidBodyHandle,
+    Vector,
 };
 
 use super::{MaterialTag, OwnPairSettings, ParticleBed};
@@ -76,10 +84,14 @@ const WALL_FRICTION: bool = false;
 pub const PAIR_SKIN_RADII: f64 = 0.5;
 
 /// Collision groups of a particle collider whose particle–particle pairs are solved by
-/// [`OwnPairs`]: member of group 1, colliding with every group but 1.
+/// [`OwnPairs`]: member of group 2, colliding with every group but 2 (the panel chain's
+/// segments are group 1 and its walls group 3, both filtering for group 2).
 pub fn particle_groups() -> InteractionGroups {
-    InteractionGroups::new(Group::GROUP_1, !Group::GROUP_1, InteractionTestMode::And)
+    InteractionGroups::new(Group::GROUP_2, !Group::GROUP_2, InteractionTestMode::And)
 }
+
+/// The `side` of a [`WallContact`] taken from one of rapier's contact manifolds.
+const RAPIER_CONTACT: u8 = u8::MAX;
 
 /// Unbiased relaxation iterations after the biased ones.
 pub const PAIR_RELAXATIONS: usize = 1;
@@ -143,8 +155,14 @@ pub struct DeckMotion {
 #[derive(Debug, Clone, Copy)]
 struct WallContact {
     k: u32,
-    /// 0: deck, 1/2: baffles at −z/+z, 3/4: end walls at −x/+x.
+    /// 0: deck, 1/2: baffles at −z/+z, 3/4: end walls at −x/+x; [`RAPIER_CONTACT`]: a
+    /// point of one of rapier's manifolds.
     side: u8,
+    /// Order of a rapier contact among the particle's (collider index, manifold,
+    /// point), the key of its warm start; 0 for a plane.
+    key: u64,
+    /// A point of the support's surface at the step's start (a rapier contact), m.
+    q: [f64; 3],
     /// Unit normal out of the plane, into the particle.
     n: [f64; 3],
     gap: f64,
@@ -152,6 +170,66 @@ struct WallContact {
     mu: f64,
     p_n: f64,
     p_t: [f64; 3],
+    /// The support's dynamic body (a panel segment) in [`OwnPairs`]'s support bodies,
+    /// which takes the reaction when the supports are kept; [`NO_BODY`] for a fixed or
+    /// kinematic support.
+    sb: u32,
+    /// Restitution target of a kept support, m/s (see [`Pair::seed`]).
+    seed: f64,
+    /// Normal impulse summed over the step's substeps, N s.
+    p_sum: f64,
+}
+
+/// [`WallContact::sb`] of a support that is not a dynamic body.
+const NO_BODY: u32 = u32::MAX;
+
+/// A dynamic body the particles lean on (a panel segment), as the pair solve sees it
+/// when the supports are kept: a free rigid body whose velocity the support impulses
+/// change (its joints stay rapier's).
+#[derive(Debug, Clone, Copy)]
+struct SupportBody {
+    handle: RigidBodyHandle,
+    inv_mass: f64,
+    /// World inverse inertia, symmetric: xx, xy, xz, yy, yz, zz.
+    inv_inertia: [f64; 6],
+    com: [f64; 3],
+    v: [f64; 3],
+    w: [f64; 3],
+    v0: [f64; 3],
+    w0: [f64; 3],
+}
+
+impl SupportBody {
+    fn inv_inertia_times(&self, x: [f64; 3]) -> [f64; 3] {
+        let [a, b, c, d, e, f] = self.inv_inertia;
+        [
+            a * x[0] + b * x[1] + c * x[2],
+            b * x[0] + d * x[1] + e * x[2],
+            c * x[0] + e * x[1] + f * x[2],
+        ]
+    }
+
+    /// Velocity of the body's material point at `q`.
+    fn point_velocity(&self, q: [f64; 3]) -> [f64; 3] {
+        let arm = [q[0] - self.com[0], q[1] - self.com[1], q[2] - self.com[2]];
+        let spin = cross(self.w, arm);
+        [
+            self.v[0] + spin[0],
+            self.v[1] + spin[1],
+            self.v[2] + spin[2],
+        ]
+    }
+
+    /// Inverse effective mass at `q` along `n`, and an upper bound of it across `n`.
+    fn inv_masses(&self, q: [f64; 3], n: [f64; 3]) -> (f64, f64) {
+        let arm = [q[0] - self.com[0], q[1] - self.com[1], q[2] - self.com[2]];
+        let an = cross(arm, n);
+        let [a, _, _, d, _, f] = self.inv_inertia;
+        (
+            self.inv_mass + dot(an, self.inv_inertia_times(an)),
+            self.inv_mass + (a + d + f) * dot(arm, arm),
+        )
+    }
 }
 
 /// Particle–particle contacts of a [`ParticleBed`] solved on compact arrays.
@@ -186,6 +264,19 @@ pub struct OwnPairs {
     restitution: f64,
     max_radius: f64,
     supports: Option<Supports>,
+    /// The particles' colliders, and whether the supports are rapier's own contacts of
+    /// the particles ([`OwnPairs::on_rapier_contacts`]) instead of planes.
+    colliders: Vec<ColliderHandle>,
+    rapier_supports: bool,
+    /// Whether the supports' impulses stay in the particles (with friction and
+    /// restitution, their reactions on dynamic supports), instead of being taken off.
+    keep_supports: bool,
+    /// The dynamic bodies the particles lean on this step (kept supports only).
+    support_bodies: Vec<SupportBody>,
+    /// Each support body's velocity (linear, angular) as the last write-back left it.
+    support_memory: Vec<(RigidBodyHandle, [f64; 3], [f64; 3])>,
+    /// Particles removed from the world ([`OwnPairs::retire`]).
+    retired: Vec<bool>,
     walls: Vec<WallContact>,
     walls_previous: Vec<WallContact>,
     /// Impulse and angular-velocity change the support planes gave each particle.
@@ -311,6 +402,12 @@ impl OwnPairs {
             friction: t.friction_of(p, p),
             restitution: t.restitution_of(p, p),
             supports,
+            colliders: bed.colliders.clone(),
+            rapier_supports: false,
+            keep_supports: false,
+            support_bodies: Vec::new(),
+            support_memory: Vec::new(),
+            retired: vec![false; n],
             walls: Vec::new(),
             walls_previous: Vec::new(),
             wall_dv: vec![[0.0; 3]; n],
@@ -318,6 +415,47 @@ impl OwnPairs {
             configured: OwnPairSettings::default(),
             settings: OwnPairSettings::default(),
             settling: false,
+        }
+    }
+
+    /// The pair solver of `bed` in a world of any shape (the machine's panel deck):
+    /// the particles lean, during the pair solve, on rapier's own contacts of the
+    /// particles with everything else (panel segments, baffles, walls). Those come from
+    /// the manifolds of rapier's last narrow phase: each point's surface point and
+    /// normal on the other collider, carried to the colliders' present poses, and the
+    /// gap re-computed from the particle's present centre. The supports are kept
+    /// ([`OwnPairs::keeping_supports`]): taken off, as the tray's planes are, rapier's
+    /// segment contacts and joints would push the bottom particles into those above
+    /// after the pair solve (0.2–0.9 mm of overlap against rapier's pairs' 5–70 µm in
+    /// a bed of 300 landing on the running panel). Rapier's own contacts stay as the
+    /// backstop. A contact that appears within the coming step supports from the next
+    /// one.
+    pub fn on_rapier_contacts(world: &mut PhysicsWorld, bed: &ParticleBed) -> Self {
+        let mut own = Self::new(world, bed, None);
+        own.rapier_supports = true;
+        own.keep_supports = true;
+        own
+    }
+
+    /// The same solver keeping the supports' impulses in the particles (`true`), or
+    /// taking them off before the write-back (`false`, the tray's default). Kept, the
+    /// supports take Coulomb friction and restitution like the pairs, and a dynamic
+    /// support (a panel segment) is a free body in the solve that takes the reactions,
+    /// its velocity predicted with the change its joints and gravity gave it over the
+    /// last step; rapier's contacts then find the particles at rest on their supports.
+    pub fn keeping_supports(mut self, keep: bool) -> Self {
+        self.keep_supports = keep;
+        self
+    }
+
+    /// Forget particle `k`, removed from the world (passed or lost): it takes part in
+    /// no pair from the next [`apply`](Self::apply) on, which rebuilds the pair list.
+    pub fn retire(&mut self, k: usize) {
+        if let Some(r) = self.retired.get_mut(k)
+            && !*r
+        {
+            *r = true;
+            self.built = false;
         }
     }
 
@@ -361,6 +499,9 @@ impl OwnPairs {
         let mut vmax: f64 = 0.0;
         let mut moved: f64 = 0.0;
         for k in 0..n {
+            if self.retired[k] {
+                continue;
+            }
             let b = &world.bodies[self.bodies[k]];
             let (p, v, w) = (b.translation(), b.linvel(), b.angvel());
             self.pos[k] = [p.x, p.y, p.z];
@@ -387,7 +528,11 @@ impl OwnPairs {
             self.rebuild((self.skin).max(2.0 * reach));
         }
         self.prepare(reach, dt);
-        self.prepare_walls(reach, deck);
+        if self.rapier_supports {
+            self.prepare_contacts(world, reach, dt);
+        } else {
+            self.prepare_walls(reach, dt, deck);
+        }
         let biased = Softness {
             h,
             erp_inv_dt: ip.contact_softness.erp_inv_dt(h),
@@ -423,17 +568,18 @@ impl OwnPairs {
             // the push-out velocity off again (rapier's substep: solve, integrate,
             // relax). Over several substeps the sum of the substeps' biased velocities,
             // gravity's ramp taken out (rapier integrates gravity itself).
+            let planes = if self.keep_supports { 0.0 } else { 1.0 };
             if substeps == 1 {
                 for k in 0..n {
                     for a in 0..3 {
-                        self.shift[k][a] = self.vel[k][a] - self.wall_dv[k][a];
+                        self.shift[k][a] = self.vel[k][a] - planes * self.wall_dv[k][a];
                     }
                 }
             } else {
                 let ramp = h * (substeps - s - 1) as f64;
                 for k in 0..n {
                     for a in 0..3 {
-                        let v = self.vel[k][a] - self.wall_dv[k][a] + g[a] * ramp;
+                        let v = self.vel[k][a] - planes * self.wall_dv[k][a] + g[a] * ramp;
                         self.shift[k][a] = if s == 0 { v } else { self.shift[k][a] + v };
                     }
                 }
@@ -445,7 +591,7 @@ impl OwnPairs {
                     axpy(&mut self.pos[k], h, v);
                 }
                 let top = deck.map(|d| d.top_y_m + d.speed_m_s * h * (s + 1) as f64);
-                self.relinearise(top);
+                self.relinearise(top, h * (s + 1) as f64);
             }
             for _ in 0..PAIR_RELAXATIONS {
                 for a in 0..self.active.len() {
@@ -460,18 +606,48 @@ impl OwnPairs {
                 let pr = &mut self.pairs[c];
                 pr.p_sum = if s == 0 { pr.p_n } else { pr.p_sum + pr.p_n };
             }
+            if self.keep_supports {
+                for w in &mut self.walls {
+                    w.p_sum = if s == 0 { w.p_n } else { w.p_sum + w.p_n };
+                }
+            }
         }
         for a in 0..self.active.len() {
             self.solve_restitution(self.active[a] as usize);
         }
-        for k in 0..n {
-            for a in 0..3 {
-                self.vel[k][a] -= self.wall_dv[k][a];
-                self.ang[k][a] -= self.wall_dw[k][a];
+        if self.keep_supports {
+            for c in 0..self.walls.len() {
+                self.solve_wall_restitution(c);
+            }
+            // The reactions on the dynamic supports (panel segments): their velocity
+            // changes in the solve.
+            self.support_memory.clear();
+            for sb in &self.support_bodies {
+                let b = &mut world.bodies[sb.handle];
+                let (v, w) = (b.linvel(), b.angvel());
+                let dv = [0, 1, 2].map(|a| sb.v[a] - sb.v0[a]);
+                let dw = [0, 1, 2].map(|a| sb.w[a] - sb.w0[a]);
+                let (v, w) = (
+                    [v.x + dv[0], v.y + dv[1], v.z + dv[2]],
+                    [w.x + dw[0], w.y + dw[1], w.z + dw[2]],
+                );
+                self.support_memory.push((sb.handle, v, w));
+                b.set_linvel(Vector::new(v[0], v[1], v[2]), true);
+                b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
+            }
+        } else {
+            for k in 0..n {
+                for a in 0..3 {
+                    self.vel[k][a] -= self.wall_dv[k][a];
+                    self.ang[k][a] -= self.wall_dw[k][a];
+                }
             }
         }
         let ns = substeps as f64;
         for k in 0..n {
+            if self.retired[k] {
+                continue;
+            }
             let dv = [
                 self.vel[k][0] - g[0] * dt - self.vel0[k][0],
                 self.vel[k][1] - g[1] * dt - self.vel0[k][1],
@@ -505,8 +681,9 @@ impl OwnPairs {
     }
 
     /// The active pairs' and the planes' gaps at the present compact positions (the
-    /// deck's top face at `deck_top`), along the step's normals.
-    fn relinearise(&mut self, deck_top: Option<f64>) {
+    /// deck's top face at `deck_top`, a rapier contact's support moved with its
+    /// velocity for `elapsed` seconds), along the step's normals.
+    fn relinearise(&mut self, deck_top: Option<f64>, elapsed: f64) {
         for a in 0..self.active.len() {
             let c = self.active[a] as usize;
             let (i, j) = (self.pairs[c].i as usize, self.pairs[c].j as usize);
@@ -519,6 +696,15 @@ impl OwnPairs {
             // is the separation along it.
             let pr = &mut self.pairs[c];
             pr.gap = dot(d, pr.n) - self.radius[i] - self.radius[j];
+        }
+        if self.rapier_supports {
+            for c in 0..self.walls.len() {
+                let w = self.walls[c];
+                let k = w.k as usize;
+                let d = [0, 1, 2].map(|a| self.pos[k][a] - w.q[a] - w.wall_v[a] * elapsed);
+                self.walls[c].gap = dot(d, w.n) - self.radius[k];
+            }
+            return;
         }
         let Some(s) = self.supports else {
             return;
@@ -587,7 +773,7 @@ impl OwnPairs {
         let n = self.pos.len();
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
-        for p in &self.pos {
+        for (p, _) in self.pos.iter().zip(&self.retired).filter(|(_, r)| !**r) {
             for a in 0..3 {
                 lo[a] = lo[a].min(p[a]);
                 hi[a] = hi[a].max(p[a]);
@@ -612,6 +798,9 @@ impl OwnPairs {
         self.cell_start.clear();
         self.cell_start.resize(cells + 1, 0);
         for k in 0..n {
+            if self.retired[k] {
+                continue;
+            }
             let c = cell_index(self.pos[k]);
             let id = (c[2] * dims[1] + c[1]) * dims[0] + c[0];
             self.cell_of[k] = id as u32;
@@ -625,6 +814,9 @@ impl OwnPairs {
         cursor.clear();
         cursor.extend_from_slice(&self.cell_start[..cells]);
         for k in 0..n {
+            if self.retired[k] {
+                continue;
+            }
             let c = self.cell_of[k] as usize;
             self.in_cell[cursor[c] as usize] = k as u32;
             cursor[c] += 1;
@@ -634,6 +826,9 @@ impl OwnPairs {
         self.pairs.clear();
         let mut old = 0;
         for i in 0..n {
+            if self.retired[i] {
+                continue;
+            }
             found.clear();
             let ci = cell_index(self.pos[i]);
             let range = |a: usize| ci[a].saturating_sub(1)..=(ci[a] + 1).min(dims[a] - 1);
@@ -759,7 +954,7 @@ impl OwnPairs {
 
     /// This step's particle–plane contacts within `reach`, warm-started from the
     /// previous step's.
-    fn prepare_walls(&mut self, reach: f64, deck: Option<DeckMotion>) {
+    fn prepare_walls(&mut self, reach: f64, dt: f64, deck: Option<DeckMotion>) {
         std::mem::swap(&mut self.walls, &mut self.walls_previous);
         self.walls.clear();
         let (Some(s), Some(d)) = (self.supports, deck) else {
@@ -767,6 +962,9 @@ impl OwnPairs {
         };
         let mut old = 0;
         for k in 0..self.pos.len() {
+            if self.retired[k] {
+                continue;
+            }
             let (p, r) = (self.pos[k], self.radius[k]);
             let f = s.friction;
             let planes: [(u8, [f64; 3], f64, f64); 5] = [
@@ -790,7 +988,7 @@ impl OwnPairs {
                 {
                     old += 1;
                 }
-                let (p_n, p_t) = match self.walls_previous.get(old) {
+                let (p_n, p_t, p_sum) = match self.walls_previous.get(old) {
                     Some(q) if (q.k, q.side) == key => {
                         let along = dot(q.p_t, n);
                         (
@@ -800,26 +998,177 @@ impl OwnPairs {
                                 q.p_t[1] - along * n[1],
                                 q.p_t[2] - along * n[2],
                             ],
+                            q.p_sum,
                         )
                     }
-                    _ => (0.0, [0.0; 3]),
+                    _ => (0.0, [0.0; 3], 0.0),
                 };
                 self.walls.push(WallContact {
                     k: k as u32,
                     side,
+                    key: 0,
+                    q: [0.0; 3],
                     n,
                     gap,
                     wall_v,
                     mu,
                     p_n,
                     p_t,
+                    sb: NO_BODY,
+                    seed: 0.0,
+                    p_sum,
                 });
                 let c = self.walls.len() - 1;
+                self.wall_seed(c, dt);
                 let imp = contact_impulse(p_n, n, p_t);
                 if imp != [0.0; 3] {
                     self.push_wall(c, imp);
                 }
             }
+        }
+    }
+
+    /// This step's supports from rapier's contacts of the particles (see
+    /// [`OwnPairs::on_rapier_contacts`]) within `reach`, warm-started from the previous
+    /// step's by (particle, collider, manifold, point).
+    fn prepare_contacts(&mut self, world: &PhysicsWorld, reach: f64, dt: f64) {
+        std::mem::swap(&mut self.walls, &mut self.walls_previous);
+        self.walls.clear();
+        self.support_bodies.clear();
+        let mut old = 0;
+        for k in 0..self.pos.len() {
+            if self.retired[k] {
+                continue;
+            }
+            let first = self.walls.len();
+            let (ck, p, r) = (self.colliders[k], self.pos[k], self.radius[k]);
+            for pair in world.narrow_phase.contact_pairs_with(ck) {
+                let mine_first = pair.collider1 == ck;
+                let other = if mine_first {
+                    pair.collider2
+                } else {
+                    pair.collider1
+                };
+                let Some(co) = world.colliders.get(other) else {
+                    continue;
+                };
+                let handle = co.parent();
+                let body = handle.and_then(|b| world.bodies.get(b));
+                let sb = match (handle, body) {
+                    (Some(h), Some(b)) if self.keep_supports && b.is_dynamic() => {
+                        self.support_body(h, b)
+                    }
+                    _ => NO_BODY,
+                };
+                let index = u64::from(other.into_raw_parts().0);
+                for (mi, m) in pair.manifolds().iter().enumerate() {
+                    let (sub, local_n) = if mine_first {
+                        (m.subshape_pos2(), m.local_n2)
+                    } else {
+                        (m.subshape_pos1(), m.local_n1)
+                    };
+                    let pose = match sub {
+                        Some(s) => *co.position() * *s,
+                        None => *co.position(),
+                    };
+                    let nv = pose.rotation * local_n;
+                    let n = [nv.x, nv.y, nv.z];
+                    for (pi, point) in m.points.iter().enumerate() {
+                        let qv = pose
+                            * if mine_first {
+                                point.local_p2
+                            } else {
+                                point.local_p1
+                            };
+                        let q = [qv.x, qv.y, qv.z];
+                        let centre_gap = dot([p[0] - q[0], p[1] - q[1], p[2] - q[2]], n);
+                        let gap = centre_gap - r;
+                        if gap >= reach || centre_gap <= 0.0 {
+                            continue;
+                        }
+                        let v = body.map_or(Vector::ZERO, |b| b.velocity_at_point(qv));
+                        self.walls.push(WallContact {
+                            k: k as u32,
+                            side: RAPIER_CONTACT,
+                            key: index << 24 | (mi.min(0xfff) as u64) << 12 | pi.min(0xfff) as u64,
+                            q,
+                            n,
+                            gap,
+                            wall_v: if sb == NO_BODY {
+                                [v.x, v.y, v.z]
+                            } else {
+                                self.support_bodies[sb as usize].point_velocity(q)
+                            },
+                            mu: m.data.friction,
+                            p_n: 0.0,
+                            p_t: [0.0; 3],
+                            sb,
+                            seed: 0.0,
+                            p_sum: 0.0,
+                        });
+                    }
+                }
+            }
+            self.walls[first..].sort_unstable_by_key(|w| w.key);
+            for c in first..self.walls.len() {
+                let key = (k as u32, self.walls[c].key);
+                while old < self.walls_previous.len()
+                    && (self.walls_previous[old].k, self.walls_previous[old].key) < key
+                {
+                    old += 1;
+                }
+                if let Some(q) = self.walls_previous.get(old)
+                    && (q.k, q.key) == key
+                {
+                    let n = self.walls[c].n;
+                    let along = dot(q.p_t, n);
+                    self.walls[c].p_n = q.p_n;
+                    self.walls[c].p_sum = q.p_sum;
+                    self.walls[c].p_t = [0, 1, 2].map(|a| q.p_t[a] - along * n[a]);
+                    let imp = contact_impulse(self.walls[c].p_n, n, self.walls[c].p_t);
+                    if imp != [0.0; 3] {
+                        self.push_wall(c, imp);
+                    }
+                }
+                self.wall_seed(c, dt);
+            }
+        }
+    }
+
+    /// The restitution target of support contact `c` when the supports are kept: a
+    /// contact that bore no impulse over the last step and approaches fast enough to
+    /// touch within `dt` bounces (rapier's rule, as for the pairs).
+    fn wall_seed(&mut self, c: usize, dt: f64) {
+        if !self.keep_supports {
+            return;
+        }
+        let w = self.walls[c];
+        let k = w.k as usize;
+        let v = [0, 1, 2].map(|a| self.vel[k][a] - w.wall_v[a]);
+        let vn0 = dot(v, w.n);
+        self.walls[c].seed = if w.p_sum == 0.0 && vn0 < 0.0 && w.gap + vn0 * dt < 0.0 {
+            self.restitution * vn0
+        } else {
+            0.0
+        };
+    }
+
+    /// Rapier's end-of-step restitution on kept support contact `c`.
+    fn solve_wall_restitution(&mut self, c: usize) {
+        let w = self.walls[c];
+        if !(w.seed < 0.0 && w.p_sum > 0.0) {
+            return;
+        }
+        let k = w.k as usize;
+        let (m, _) = self.wall_masses(c);
+        let sv = self.support_velocity(c);
+        let vn = dot([0, 1, 2].map(|a| self.vel[k][a] - sv[a]), w.n);
+        let p_n = (w.p_n - m * (vn + w.seed)).max(0.0);
+        let dp = p_n - w.p_n;
+        self.walls[c].p_n = p_n;
+        self.walls[c].p_sum += dp;
+        if dp != 0.0 {
+            self.push_wall(c, scaled(dp, w.n));
         }
     }
 
@@ -835,6 +1184,78 @@ impl OwnPairs {
             self.wall_dv[k][a] += dv[a];
             self.wall_dw[k][a] += dw[a];
         }
+        if w.sb != NO_BODY {
+            let sb = &mut self.support_bodies[w.sb as usize];
+            let arm = [0, 1, 2].map(|a| w.q[a] - sb.com[a]);
+            let dw = sb.inv_inertia_times(cross(arm, p));
+            for a in 0..3 {
+                sb.v[a] -= sb.inv_mass * p[a];
+                sb.w[a] -= dw[a];
+            }
+        }
+    }
+
+    /// The index of dynamic body `handle` among the support bodies of the step (added
+    /// with its present velocity and mass properties on first use).
+    fn support_body(
+        &mut self,
+        handle: RigidBodyHandle,
+        b: &rapier3d_f64::prelude::RigidBody,
+    ) -> u32 {
+        if let Some(i) = self.support_bodies.iter().position(|s| s.handle == handle) {
+            return i as u32;
+        }
+        let mp = b.mass_properties();
+        let ii = mp.effective_world_inv_inertia;
+        let (v, w, c) = (b.linvel(), b.angvel(), mp.world_com);
+        let (v, w) = ([v.x, v.y, v.z], [w.x, w.y, w.z]);
+        // The velocity the body will have at the step's end without the particles: its
+        // joints and gravity change it as over the last step (what rapier's step did to
+        // it after the last write-back), as the particles' predicted velocities carry
+        // gravity. Without that the light segment sinks under the bed in the solve and
+        // rapier's joints lift it back into the bed afterwards.
+        let (mut vp, mut wp) = (v, w);
+        if let Some(m) = self.support_memory.iter().find(|m| m.0 == handle) {
+            vp = [0, 1, 2].map(|a| v[a] + (v[a] - m.1[a]));
+            wp = [0, 1, 2].map(|a| w[a] + (w[a] - m.2[a]));
+        }
+        let inv_mass = if b.mass() > 0.0 { 1.0 / b.mass() } else { 0.0 };
+        self.support_bodies.push(SupportBody {
+            handle,
+            inv_mass,
+            inv_inertia: [ii.m11, ii.m12, ii.m13, ii.m22, ii.m23, ii.m33],
+            com: [c.x, c.y, c.z],
+            v: vp,
+            w: wp,
+            v0: vp,
+            w0: wp,
+        });
+        (self.support_bodies.len() - 1) as u32
+    }
+
+    /// Velocity of support contact `c`'s support at the contact.
+    fn support_velocity(&self, c: usize) -> [f64; 3] {
+        let w = &self.walls[c];
+        if w.sb == NO_BODY {
+            w.wall_v
+        } else {
+            self.support_bodies[w.sb as usize].point_velocity(w.q)
+        }
+    }
+
+    /// Normal and tangential effective masses of support contact `c`.
+    fn wall_masses(&self, c: usize) -> (f64, f64) {
+        let w = &self.walls[c];
+        let k = w.k as usize;
+        let (im, im_t) = (
+            self.inv_mass[k],
+            self.inv_mass[k] + self.radius[k] * self.radius[k] * self.inv_inertia[k],
+        );
+        if w.sb == NO_BODY {
+            return (1.0 / im, 1.0 / im_t);
+        }
+        let (sn, st) = self.support_bodies[w.sb as usize].inv_masses(w.q, w.n);
+        (1.0 / (im + sn), 1.0 / (im_t + st))
     }
 
     /// One projected Gauss–Seidel update of plane contact `c`: normal, then friction.
@@ -847,14 +1268,14 @@ impl OwnPairs {
         } = *soft;
         let w = self.walls[c];
         let k = w.k as usize;
-        let m = 1.0 / self.inv_mass[k];
-        let m_t = 1.0 / (self.inv_mass[k] + self.radius[k] * self.radius[k] * self.inv_inertia[k]);
+        let (m, m_t) = self.wall_masses(c);
         let vrel = |s: &Self| {
             let spin = cross(s.ang[k], scaled(-s.radius[k], w.n));
+            let sv = s.support_velocity(c);
             [
-                s.vel[k][0] + spin[0] - w.wall_v[0],
-                s.vel[k][1] + spin[1] - w.wall_v[1],
-                s.vel[k][2] + spin[2] - w.wall_v[2],
+                s.vel[k][0] + spin[0] - sv[0],
+                s.vel[k][1] + spin[1] - sv[1],
+                s.vel[k][2] + spin[2] - sv[2],
             ]
         };
         let vn = dot(vrel(self), w.n);
@@ -866,7 +1287,7 @@ impl OwnPairs {
         if dp != 0.0 {
             self.push_wall(c, scaled(dp, w.n));
         }
-        if !WALL_FRICTION {
+        if !(WALL_FRICTION || self.keep_supports) {
             return;
         }
         let (pt, dpt) = coulomb(w.p_t, m_t, vrel(self), w.n, w.mu * p_n);

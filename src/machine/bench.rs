@@ -173,8 +173,35 @@ pub fn x_only_and_3d(count: usize, dt_s: f64, rounds: u32) -> anyhow::Result<[(f
     let x_only = bench_scenario(count, dt_s);
     let mut free = x_only.clone();
     free.testbed.x_only = false;
+    alternating([&x_only, &free], count, dt_s, rounds)
+}
+
+/// Simulated s per wall s and thread-CPU µs per particle-step of the loaded machine
+/// with `count` particles at `dt_s` with our own particle pairs and with rapier's
+/// (`particles.pair_contacts`), stepped in alternating periods as [`x_only_and_3d`].
+pub fn own_and_rapier_pairs(
+    count: usize,
+    dt_s: f64,
+    rounds: u32,
+) -> anyhow::Result<[(f64, f64); 2]> {
+    let rapier = bench_scenario(count, dt_s);
+    let mut own = rapier.clone();
+    own.particles.pair_contacts = crate::scenario::PairContacts::Own;
+    alternating([&own, &rapier], count, dt_s, rounds)
+}
+
+/// Build the two machines `scenarios` (`count` particles, time step `dt_s`), let the
+/// particles land, then step them in alternating excitation periods, `rounds` of each,
+/// the first of a pair alternating; each one's simulated s per wall s and thread-CPU µs
+/// per particle-step.
+fn alternating(
+    scenarios: [&Scenario; 2],
+    count: usize,
+    dt_s: f64,
+    rounds: u32,
+) -> anyhow::Result<[(f64, f64); 2]> {
     let mut worlds = Vec::new();
-    for s in [&x_only, &free] {
+    for s in scenarios {
         let mut tb = Testbed::new(s)?;
         super::install(&mut tb, s)?;
         for _ in 0..(SETTLE_S / dt_s).round() as u64 {
@@ -199,6 +226,44 @@ pub fn x_only_and_3d(count: usize, dt_s: f64, rounds: u32) -> anyhow::Result<[(f
     }
     let n = (rounds.max(1) as u64 * steps) as f64;
     Ok([0, 1].map(|i| (n * dt_s / wall[i], cpu[i] / n / count as f64 * 1e6)))
+}
+
+/// Particle counts of the own-pairs machine benchmark; `--full` adds 12 800.
+pub const OWN_PAIR_COUNTS: [usize; 2] = [800, 3200];
+
+/// The loaded machine with our own particle pairs against rapier's at `counts`
+/// (`flipflow bench --only machine-own`, and with `--full`): alternating periods in one
+/// process, the CPU per particle-step of each and their ratio.
+pub fn own_pairs_figures(counts: &[usize]) -> anyhow::Result<Vec<Figure>> {
+    let mut out = Vec::new();
+    for &n in counts {
+        let rounds = if n <= 1000 { 4 } else { 2 };
+        let [(own_speed, own_cpu), (rapier_speed, rapier_cpu)] =
+            own_and_rapier_pairs(n, DT_S, rounds)?;
+        let tag = format!("loaded machine, {n} particles, dt {DT_S:.0e} s");
+        out.push(Figure::new(
+            format!("{tag}: CPU per particle-step, own pairs"),
+            own_cpu,
+            "µs",
+            format!("{:.3} simulated s per wall s", own_speed),
+        ));
+        out.push(Figure::new(
+            format!("{tag}: CPU per particle-step, rapier's pairs"),
+            rapier_cpu,
+            "µs",
+            format!("{:.3} simulated s per wall s", rapier_speed),
+        ));
+        out.push(Figure::new(
+            format!("{tag}: own pairs over rapier's, CPU"),
+            own_cpu / rapier_cpu,
+            "×",
+            format!(
+                "≈ the tray's own / rapier's factor (0.72–0.77 at 800, 0.46–0.49 at 3 200); \
+                 alternating periods, {rounds} of each"
+            ),
+        ));
+    }
+    Ok(out)
 }
 
 /// The loaded machine on the x-only and on the 3D frames (`flipflow bench --only

@@ -65,6 +65,9 @@ pub(super) fn deck_frame_forces(
 /// Advance the deck's world by one step (from t_n to t_{n+1}, like the frames').
 pub(super) fn deck_step(mut deck: ResMut<DeckState>) {
     let deck = &mut *deck;
+    if let Some(own) = &mut deck.own_pairs {
+        own.apply(&mut deck.world, None);
+    }
     crate::dem::step_world(&mut deck.world, deck.hooks.as_ref());
 }
 

@@ -48,6 +48,9 @@ pub(super) fn deck_screen(clock: Res<StepClock>, mut deck: ResMut<DeckState>) {
                 deck.lost += 1;
             }
             deck.alive[i] = false;
+            if let Some(own) = &mut deck.own_pairs {
+                own.retire(i);
+            }
             world.remove_body_with_colliders(h, true);
         }
     }

@@ -57,6 +57,8 @@ pub struct IdentificationRig {
     /// The rig settings.
     pub config: IdentifyConfig,
     hooks: Option<PairwiseMaterials>,
+    /// The particle–particle contacts of our own (`particles.pair_contacts: Own`).
+    own_pairs: Option<crate::dem::OwnPairs>,
 }
 
 /// The result of one identification run.
@@ -173,11 +175,19 @@ impl IdentificationRig {
             seed,
         )?;
         let hooks = deck.hooks();
+        // At least the world's substeps, as on the loaded machine.
+        let own_pairs =
+            (particles.pair_contacts == crate::scenario::PairContacts::Own).then(|| {
+                let mut s = particles.own_pairs;
+                s.substeps = s.substeps.max(cfg.solver_iterations.max(1) as usize);
+                crate::dem::OwnPairs::on_rapier_contacts(&mut world, &deck.bed).with_settings(s)
+            });
         Ok(Self {
             world,
             deck,
             config: cfg.clone(),
             hooks,
+            own_pairs,
         })
     }
 
@@ -186,6 +196,9 @@ impl IdentificationRig {
         let chain = &mut self.deck.chain;
         chain.set_anchor_offset(&mut self.world, End::B, Vector::X * x_b_m);
         chain.pre_step(&mut self.world);
+        if let Some(own) = &mut self.own_pairs {
+            own.apply(&mut self.world, None);
+        }
         crate::dem::step_world(&mut self.world, self.hooks.as_ref());
     }
 

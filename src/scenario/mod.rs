@@ -213,13 +213,17 @@ impl Scenario {
                 .tray
                 .as_ref()
                 .is_some_and(|t| t.slabs == 1 && t.precision == crate::dem::Precision::F64);
-            if !one_f64_tray {
+            // The loaded machine: one panel chain between the frames.
+            let loaded_machine =
+                self.tray.is_none() && self.panel_chain.is_some() && self.screen.is_none();
+            if !(one_f64_tray || loaded_machine) {
                 return Err(ScenarioError::Invalid {
                     file: self.origin(),
                     field: "particles.pair_contacts".to_string(),
                     value: "Own".to_string(),
-                    reason: "Own is stepped by the tray world only (a `tray` section with \
-                             slabs: 1 and precision: F64); use Rapier"
+                    reason: "Own is stepped by the tray world (a `tray` section with slabs: 1 \
+                             and precision: F64) and the loaded machine (one `panel_chain`, no \
+                             `screen`) only; use Rapier"
                         .to_string(),
                 });
             }

@@ -335,6 +335,7 @@ pub enum PairContacts {
     Rapier,
     /// flipflow's own pair solver on compact arrays (`crate::dem::OwnPairs`); the
     /// particles stay rapier bodies and their wall contacts stay rapier's. The tray
-    /// world (one f64 world) only.
+    /// world (one f64 world), the loaded machine and the identification rig (the
+    /// panel deck, leaning on rapier's particle–panel and particle–wall contacts).
     Own,
 }

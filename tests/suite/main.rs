@@ -46,6 +46,7 @@ mod machine_3d_cli;
 mod machine_3d_loaded;
 mod machine_cli;
 mod machine_coupling;
+mod machine_own_pairs;
 mod material_csv;
 mod material_energy;
 mod material_eq6;

@@ -1,0 +1,229 @@
+//! Our own particle pairs on the loaded machine (`particles.pair_contacts: Own` with a
+//! panel chain between the frames, `dem::OwnPairs::on_rapier_contacts`): the pair solve
+//! leans on rapier's particle–panel and particle–wall contacts, and
+//! - the bed landed on the running panel does not sink into itself or through the panel
+//!   (overlaps like rapier's pairs give), and the frames move as with rapier's pairs;
+//! - particles that pass an aperture leave the pair solve with the world: fine ones
+//!   pass, coarse ones never do, none is lost;
+//! - the same scenario and seed give identical traces;
+//! - the scenario takes `Own` on the loaded machine and still refuses it on a screen
+//!   deck of many panels.
+
+use crate::common;
+use flipflow::dem::PairContacts;
+use flipflow::engine::RunOptions;
+use flipflow::machine::{self, DeckState};
+use flipflow::scenario::Scenario;
+use flipflow::testbed::Testbed;
+
+/// The loaded machine of the shipped worlds (dt 4e-4 s, the deck's three substeps) with
+/// `particles` of the paper's sizes, pair contacts `pairs`.
+fn loaded(particles: usize, pairs: PairContacts) -> Scenario {
+    let mut s = Scenario {
+        name: "loaded_own_test".into(),
+        seed: 3,
+        ..Default::default()
+    };
+    s.testbed.dt_s = Some(4e-4);
+    s.panel_chain = Some(flipflow::panel::PanelChainConfig::taut());
+    s.particles.count = particles;
+    s.particles.pair_contacts = pairs;
+    s
+}
+
+/// Mean and largest overlap of the overlapping pairs of particles still in the deck's
+/// world (brute force), m, and the number of pairs in contact (gap below
+/// [`CONTACT_GAP_M`]).
+fn overlaps(d: &DeckState) -> (f64, f64, usize) {
+    overlaps_in(&d.world, &d.deck.bed, &d.alive)
+}
+
+/// [`overlaps`] of the particles of `bed` in `world` that are `alive`.
+fn overlaps_in(
+    world: &rapier3d_f64::prelude::PhysicsWorld,
+    bed: &flipflow::dem::ParticleBed,
+    alive: &[bool],
+) -> (f64, f64, usize) {
+    let live: Vec<usize> = (0..bed.len()).filter(|&i| alive[i]).collect();
+    let c: Vec<[f64; 3]> = live
+        .iter()
+        .map(|&i| {
+            let p = world.bodies[bed.bodies[i]].translation();
+            [p.x, p.y, p.z]
+        })
+        .collect();
+    let r: Vec<f64> = live.iter().map(|&i| bed.spawned[i].radius_m).collect();
+    let (mut sum, mut max, mut n, mut near) = (0.0, 0.0f64, 0usize, 0usize);
+    for i in 0..c.len() {
+        for j in i + 1..c.len() {
+            let d = ((c[i][0] - c[j][0]).powi(2)
+                + (c[i][1] - c[j][1]).powi(2)
+                + (c[i][2] - c[j][2]).powi(2))
+            .sqrt();
+            let o = r[i] + r[j] - d;
+            if o > 0.0 {
+                sum += o;
+                max = max.max(o);
+                n += 1;
+            }
+            if -o < CONTACT_GAP_M {
+                near += 1;
+            }
+        }
+    }
+    (sum / n.max(1) as f64, max, near)
+}
+
+/// A pair closer than this is in contact, m (our pairs push overlaps out to a gap of
+/// about zero, rapier's leave them at its allowed error, so overlaps alone undercount).
+const CONTACT_GAP_M: f64 = 5e-5;
+
+/// Run `s` for `steps` steps; the frames' x2 trace, and the deck's overlaps and lowest
+/// sphere bottom relative to the panel segment's upper face under it at the end.
+fn run(s: &Scenario, steps: usize) -> (Vec<f64>, (f64, f64, usize), f64, f64) {
+    let mut tb = Testbed::new(s).unwrap();
+    machine::install(&mut tb, s).unwrap();
+    for _ in 0..steps {
+        tb.step().unwrap();
+    }
+    let d = tb.world().resource::<DeckState>();
+    let o = overlaps(d);
+    // The deepest sphere bottom below the upper face of the segment under it.
+    let chain = &d.deck.chain;
+    let half_t = 0.5 * chain.config.thickness_m;
+    let seg: Vec<(f64, f64)> = chain
+        .segments
+        .iter()
+        .map(|h| {
+            let p = d.world.bodies[*h].translation();
+            (p.x, p.y + half_t)
+        })
+        .collect();
+    let mut lowest = f64::INFINITY;
+    for (i, h) in d.deck.bed.bodies.iter().enumerate() {
+        if !d.alive[i] || d.screening.has_passed(i) {
+            continue;
+        }
+        let p = d.world.bodies[*h].translation();
+        let top = seg
+            .iter()
+            .min_by(|a, b| (a.0 - p.x).abs().total_cmp(&(b.0 - p.x).abs()))
+            .unwrap()
+            .1;
+        lowest = lowest.min(p.y - d.deck.bed.spawned[i].radius_m - top);
+    }
+    let allowed = d.world.integration_parameters.allowed_linear_error();
+    let trace = tb.take_trace();
+    (trace.channel("x2_m").unwrap().to_vec(), o, lowest, allowed)
+}
+
+#[test]
+fn the_bed_on_the_running_panel_holds_and_the_frames_move_as_with_rapiers_pairs() {
+    // 0.5 s: the bed lands on the driven panel and is thrown for several periods.
+    let steps = 1250;
+    let (x2_r, (r_mean, r_max, r_n), r_low, _) = run(&loaded(300, PairContacts::Rapier), steps);
+    let (x2_o, (mean, max, n), low, allowed) = run(&loaded(300, PairContacts::Own), steps);
+    eprintln!(
+        "overlaps own: mean {mean:e} m, max {max:e} m, {n} pairs, lowest {low:e} m; \
+         rapier: mean {r_mean:e} m, max {r_max:e} m, {r_n} pairs, lowest {r_low:e} m"
+    );
+    assert!(n > 100, "the bed is in contact: {n} touching pairs");
+    assert!(
+        mean < allowed,
+        "mean overlap {mean:e} m over the allowed error {allowed:e} m (rapier: {r_mean:e})"
+    );
+    assert!(
+        max < 0.25 * 4.5e-3,
+        "largest overlap {max:e} m (rapier: {r_max:e})"
+    );
+    // The sphere bottoms against the segments' upper faces: the segments tilt, so the
+    // nearest centre's face is only an approximation; rapier's pairs give the reference.
+    assert!(
+        low > r_low.min(0.0) - 0.5e-3,
+        "a sphere sinks {low:e} m into the panel (rapier: {r_low:e})"
+    );
+    // The frames: the same x2 within a small fraction of its range.
+    let range = x2_r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let worst = x2_r
+        .iter()
+        .zip(&x2_o)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0f64, f64::max);
+    eprintln!("x2: largest |own − rapier| {worst:e} m of a range {range:e} m");
+    assert!(range > 1e-3, "the floating frame moves: {range:e} m");
+    assert!(
+        worst < 0.02 * range,
+        "x2 with our own pairs differs by {worst:e} m from rapier's (range {range:e} m)"
+    );
+}
+
+#[test]
+fn with_own_pairs_fine_particles_pass_and_coarse_ones_never_do() {
+    let mut s = loaded(240, PairContacts::Own);
+    s.particles.size_classes = vec![
+        flipflow::dem::SizeClass {
+            radius_m: 0.003,
+            fraction: 1.0,
+        },
+        flipflow::dem::SizeClass {
+            radius_m: 0.0045,
+            fraction: 1.0,
+        },
+        flipflow::dem::SizeClass {
+            radius_m: 0.0075,
+            fraction: 1.0,
+        },
+    ];
+    let run = machine::simulate(&s, RunOptions::for_duration(0.6)).unwrap();
+    let (deck, sc) = (run.deck_trace, run.screening);
+    assert_eq!(sc.classes[0].total, 80);
+    assert!(
+        sc.classes[0].passed >= 8,
+        "6 mm spheres fall through 8 mm apertures: {} of 80",
+        sc.classes[0].passed
+    );
+    assert_eq!(sc.oversize_passed, 0, "no 9 or 15 mm sphere passes: {sc:?}");
+    let on_deck = deck.channel("particles_on_deck").unwrap();
+    assert_eq!(
+        *on_deck.last().unwrap() as usize + sc.passed_total,
+        240,
+        "every particle is on the deck or screened (none lost)"
+    );
+}
+
+#[test]
+fn the_loaded_machine_with_own_pairs_is_deterministic() {
+    let s = loaded(60, PairContacts::Own);
+    let run = || machine::simulate(&s, RunOptions::for_duration(0.08)).unwrap();
+    let (a, b) = (run(), run());
+    let (a, da, b, db) = (a.trace, a.deck_trace, b.trace, b.deck_trace);
+    assert!(a.len() > 150);
+    common::assert_bit_equal(&a, &b, "frames");
+    common::assert_bit_equal(&da, &db, "deck");
+    // And our pairs are the ones stepping: rapier's pairs give another trace.
+    let r = machine::simulate(
+        &loaded(60, PairContacts::Rapier),
+        RunOptions::for_duration(0.08),
+    )
+    .unwrap();
+    assert_ne!(
+        r.deck_trace.channel("deck_force_floating_n"),
+        db.channel("deck_force_floating_n")
+    );
+}
+
+#[test]
+fn own_pairs_run_on_the_loaded_machine_and_not_on_a_screen_deck() {
+    let s = loaded(10, PairContacts::Own);
+    s.validate().unwrap();
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("worlds/screen_deck.ron");
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut deck = Scenario::from_ron_str(&text, "worlds/screen_deck.ron").unwrap();
+    deck.particles.count = deck.particles.count.max(10);
+    deck.particles.pair_contacts = PairContacts::Own;
+    let e = deck.validate().unwrap_err().to_string();
+    assert!(
+        e.contains("particles.pair_contacts") && e.contains("screen"),
+        "{e}"
+    );
+}
