@@ -893,6 +893,7 @@ impl OwnPairs {
     /// active ones, warm-started with last step's impulses (the tangential one
     /// projected onto the new tangent plane); the others forget theirs.
     fn prepare(&mut self, reach: f64, h: f64) {
+        let bounce_reach = self.bounce_reach(h);
         let substeps = self.settings.substeps.max(1);
         self.active.clear();
         for c in 0..self.pairs.len() {
@@ -931,7 +932,7 @@ impl OwnPairs {
             } else {
                 pr.p_sum == 0.0
             };
-            pr.seed = if unloaded && vn0 < 0.0 && gap + vn0 * h < 0.0 {
+            pr.seed = if unloaded && vn0 < 0.0 && gap + vn0 * bounce_reach < 0.0 {
                 self.restitution * vn0
             } else {
                 0.0
@@ -1135,6 +1136,22 @@ impl OwnPairs {
         }
     }
 
+    /// How far ahead, s, a contact new in a step of `dt` is tested for touching within
+    /// the step (and so for its bounce): the step, and with substeps one substep more,
+    /// since the last relaxation runs at the positions the last substep moved the
+    /// particles to and already holds the gap the next substep would close. Without
+    /// that a pair starting up to one substep further away took its first impulse in
+    /// the step unseeded and never bounced (two spheres 0.25 mm apart at 1 m/s, two
+    /// substeps of 1e-4 s: rebound 0 at any restitution).
+    fn bounce_reach(&self, dt: f64) -> f64 {
+        let substeps = self.settings.substeps.max(1);
+        if substeps > 1 {
+            dt + dt / substeps as f64
+        } else {
+            dt
+        }
+    }
+
     /// The restitution target of support contact `c` when the supports are kept: a
     /// contact that bore no impulse over the last step and approaches fast enough to
     /// touch within `dt` bounces (rapier's rule, as for the pairs).
@@ -1146,7 +1163,8 @@ impl OwnPairs {
         let k = w.k as usize;
         let v = [0, 1, 2].map(|a| self.vel[k][a] - w.wall_v[a]);
         let vn0 = dot(v, w.n);
-        self.walls[c].seed = if w.p_sum == 0.0 && vn0 < 0.0 && w.gap + vn0 * dt < 0.0 {
+        let ahead = self.bounce_reach(dt);
+        self.walls[c].seed = if w.p_sum == 0.0 && vn0 < 0.0 && w.gap + vn0 * ahead < 0.0 {
             self.restitution * vn0
         } else {
             0.0

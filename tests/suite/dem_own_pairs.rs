@@ -67,28 +67,14 @@ fn own_pairs_are_bitwise_deterministic() {
 fn overlaps(t: &Tray) -> (f64, f64, f64) {
     let c = t.bed.centers_m(&t.world);
     let r: Vec<f64> = t.bed.spawned.iter().map(|p| p.radius_m).collect();
-    let (mut sum, mut max, mut n) = (0.0, 0.0f64, 0usize);
-    for i in 0..c.len() {
-        for j in i + 1..c.len() {
-            let d = ((c[i][0] - c[j][0]).powi(2)
-                + (c[i][1] - c[j][1]).powi(2)
-                + (c[i][2] - c[j][2]).powi(2))
-            .sqrt();
-            let o = r[i] + r[j] - d;
-            if o > 0.0 {
-                sum += o;
-                max = max.max(o);
-                n += 1;
-            }
-        }
-    }
+    let (mean, max, _, _) = crate::common::pair_overlaps(&c, &r, 0.0);
     let deck = t.deck_y_m(t.time_s());
     let lowest = c
         .iter()
         .zip(&r)
         .map(|(p, r)| p[1] - r - deck)
         .fold(f64::INFINITY, f64::min);
-    (sum / n.max(1) as f64, max, lowest)
+    (mean, max, lowest)
 }
 
 #[test]
@@ -140,6 +126,18 @@ fn impact(
     v: [f64; 3],
     offset_m: f64,
 ) -> ([f64; 2], [[f64; 3]; 2]) {
+    impact_from(settings, restitution, friction, v, offset_m, 1e-4)
+}
+
+/// [`impact`] with the spheres' surfaces `gap_m` apart at the start.
+fn impact_from(
+    settings: OwnPairSettings,
+    restitution: f64,
+    friction: f64,
+    v: [f64; 3],
+    offset_m: f64,
+    gap_m: f64,
+) -> ([f64; 2], [[f64; 3]; 2]) {
     let mut config = own(2);
     config.restitution = restitution;
     config.friction.particle_particle = friction;
@@ -147,7 +145,7 @@ fn impact(
     let mut world = particle_world(2e-4, r, 15.0);
     world.gravity = Vector::new(0.0, 0.0, 0.0);
     let table = config.material_table();
-    let centres = [[0.0, 0.0, 0.0], [-2.0 * r - 1e-4, offset_m, 0.0]];
+    let centres = [[0.0, 0.0, 0.0], [-2.0 * r - gap_m, offset_m, 0.0]];
     let mut bed = ParticleBed {
         bodies: Vec::new(),
         colliders: Vec::new(),
@@ -205,6 +203,18 @@ fn a_head_on_impact_gives_the_restitution() {
             (va[0] - vb[0]).abs() < 0.01,
             "{settings:?}, e = 0 bounces: {va:?} {vb:?}"
         );
+        // Wherever the approach starts within a step's travel (0.2 mm at 1 m/s) and
+        // beyond: every impact bounces.
+        for gap in [
+            0.05e-3, 0.15e-3, 0.21e-3, 0.25e-3, 0.29e-3, 0.33e-3, 0.47e-3,
+        ] {
+            let (_, [va, vb]) = impact_from(settings, 0.5, 0.45, [1.0, 0.0, 0.0], 0.0, gap);
+            let ratio = va[0] - vb[0];
+            assert!(
+                (ratio - 0.5).abs() < 0.03 * 0.5,
+                "{settings:?}, start {gap:e} m apart: rebound/impact {ratio}"
+            );
+        }
     }
 }
 

@@ -227,7 +227,13 @@ fn the_loaded_machine_is_deterministic() {
 
 #[test]
 fn fine_particles_pass_the_panel_and_coarse_ones_never_do() {
-    let mut s = loaded(240);
+    fine_pass_and_coarse_never(loaded(240));
+}
+
+/// Run the 240 particles of `s` as 80 each of 3, 4.5 and 7.5 mm radius for 0.6 s: at
+/// least 8 of the 3 mm spheres pass the 8 mm apertures, none larger does, none is lost.
+pub(crate) fn fine_pass_and_coarse_never(mut s: Scenario) {
+    assert_eq!(s.particles.count, 240);
     s.particles.size_classes = vec![
         flipflow::dem::SizeClass {
             radius_m: 0.003,

@@ -53,25 +53,8 @@ fn overlaps_in(
         })
         .collect();
     let r: Vec<f64> = live.iter().map(|&i| bed.spawned[i].radius_m).collect();
-    let (mut sum, mut max, mut n, mut near) = (0.0, 0.0f64, 0usize, 0usize);
-    for i in 0..c.len() {
-        for j in i + 1..c.len() {
-            let d = ((c[i][0] - c[j][0]).powi(2)
-                + (c[i][1] - c[j][1]).powi(2)
-                + (c[i][2] - c[j][2]).powi(2))
-            .sqrt();
-            let o = r[i] + r[j] - d;
-            if o > 0.0 {
-                sum += o;
-                max = max.max(o);
-                n += 1;
-            }
-            if -o < CONTACT_GAP_M {
-                near += 1;
-            }
-        }
-    }
-    (sum / n.max(1) as f64, max, near)
+    let (mean, max, _, near) = common::pair_overlaps(&c, &r, CONTACT_GAP_M);
+    (mean, max, near)
 }
 
 /// A pair closer than this is in contact, m (our pairs push overlaps out to a gap of
@@ -159,36 +142,7 @@ fn the_bed_on_the_running_panel_holds_and_the_frames_move_as_with_rapiers_pairs(
 
 #[test]
 fn with_own_pairs_fine_particles_pass_and_coarse_ones_never_do() {
-    let mut s = loaded(240, PairContacts::Own);
-    s.particles.size_classes = vec![
-        flipflow::dem::SizeClass {
-            radius_m: 0.003,
-            fraction: 1.0,
-        },
-        flipflow::dem::SizeClass {
-            radius_m: 0.0045,
-            fraction: 1.0,
-        },
-        flipflow::dem::SizeClass {
-            radius_m: 0.0075,
-            fraction: 1.0,
-        },
-    ];
-    let run = machine::simulate(&s, RunOptions::for_duration(0.6)).unwrap();
-    let (deck, sc) = (run.deck_trace, run.screening);
-    assert_eq!(sc.classes[0].total, 80);
-    assert!(
-        sc.classes[0].passed >= 8,
-        "6 mm spheres fall through 8 mm apertures: {} of 80",
-        sc.classes[0].passed
-    );
-    assert_eq!(sc.oversize_passed, 0, "no 9 or 15 mm sphere passes: {sc:?}");
-    let on_deck = deck.channel("particles_on_deck").unwrap();
-    assert_eq!(
-        *on_deck.last().unwrap() as usize + sc.passed_total,
-        240,
-        "every particle is on the deck or screened (none lost)"
-    );
+    crate::machine_coupling::fine_pass_and_coarse_never(loaded(240, PairContacts::Own));
 }
 
 #[test]
@@ -225,5 +179,57 @@ fn own_pairs_run_on_the_loaded_machine_and_not_on_a_screen_deck() {
     assert!(
         e.contains("particles.pair_contacts") && e.contains("screen"),
         "{e}"
+    );
+}
+
+#[test]
+fn the_identification_rig_with_own_pairs_carries_the_bed_as_with_rapiers() {
+    use flipflow::panel::IdentificationRig;
+    use flipflow::scenario::{IdentifyConfig, ParticlesConfig};
+    let cfg = IdentifyConfig::default();
+    let mut force = Vec::new();
+    for pair_contacts in [PairContacts::Rapier, PairContacts::Own] {
+        let p = ParticlesConfig {
+            count: 200,
+            pair_contacts,
+            ..ParticlesConfig::default()
+        };
+        let mut rig =
+            IdentificationRig::new(&flipflow::panel::PanelChainConfig::taut(), &cfg, &p, 1)
+                .unwrap();
+        let panel: f64 = rig
+            .deck
+            .chain
+            .segments
+            .iter()
+            .map(|h| rig.world.bodies[*h].mass())
+            .sum();
+        let weight = (rig.deck.particle_mass_kg + panel) * 9.81;
+        let f = rig.settle(cfg.settle_s, 0.1);
+        let (mean, max, n) = overlaps_in(&rig.world, &rig.deck.bed, &[true; 200]);
+        let allowed = rig.world.integration_parameters.allowed_linear_error();
+        eprintln!(
+            "{pair_contacts:?}: clamps carry {f:.3} N (bed and panel weigh {weight:.3} N); \
+             overlaps mean {mean:e} m, max {max:e} m, {n} pairs in contact"
+        );
+        assert!(
+            n > 200,
+            "{pair_contacts:?}: the settled bed is in contact: {n} pairs"
+        );
+        assert!(
+            mean < allowed && max < 0.25 * 4.5e-3,
+            "{pair_contacts:?}: the settled bed overlaps {mean:e} m on average (allowed \
+             {allowed:e} m), {max:e} m at most"
+        );
+        force.push(f);
+    }
+    // The clamps carry the bed alike. (Both carry 2–4 % more than the weight of bed
+    // and panel at the settle's end: the panel still rings under the settle damping;
+    // measured 21.77 N with rapier's pairs, 21.24 N with ours, 20.90 N of weight.)
+    assert!(
+        (force[1] - force[0]).abs() < 0.03 * force[0],
+        "clamps carry {:.3} N with our pairs, {:.3} N with rapier's",
+        force[1],
+        force[0]
     );
 }

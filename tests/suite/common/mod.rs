@@ -141,3 +141,28 @@ pub fn check<S: proptest::strategy::Strategy>(
     eprintln!("property {name}: {n} cases, none failed or panicked");
     n
 }
+
+/// Overlaps of the sphere pairs with centres `c` and radii `r` (brute force): the mean
+/// and largest overlap of the overlapping pairs, m, their number, and the number of
+/// pairs whose gap is below `near_m`.
+pub fn pair_overlaps(c: &[[f64; 3]], r: &[f64], near_m: f64) -> (f64, f64, usize, usize) {
+    let (mut sum, mut max, mut n, mut near) = (0.0, 0.0f64, 0usize, 0usize);
+    for i in 0..c.len() {
+        for j in i + 1..c.len() {
+            let d = ((c[i][0] - c[j][0]).powi(2)
+                + (c[i][1] - c[j][1]).powi(2)
+                + (c[i][2] - c[j][2]).powi(2))
+            .sqrt();
+            let o = r[i] + r[j] - d;
+            if o > 0.0 {
+                sum += o;
+                max = max.max(o);
+                n += 1;
+            }
+            if -o < near_m {
+                near += 1;
+            }
+        }
+    }
+    (sum / n.max(1) as f64, max, n, near)
+}
