@@ -200,6 +200,11 @@ struct SupportBody {
 }
 
 impl SupportBody {
+    /// From the centre of mass to `q`, m.
+    fn arm(&self, q: [f64; 3]) -> [f64; 3] {
+        [q[0] - self.com[0], q[1] - self.com[1], q[2] - self.com[2]]
+    }
+
     fn inv_inertia_times(&self, x: [f64; 3]) -> [f64; 3] {
         let [a, b, c, d, e, f] = self.inv_inertia;
         [
@@ -211,7 +216,7 @@ impl SupportBody {
 
     /// Velocity of the body's material point at `q`.
     fn point_velocity(&self, q: [f64; 3]) -> [f64; 3] {
-        let arm = [q[0] - self.com[0], q[1] - self.com[1], q[2] - self.com[2]];
+        let arm = self.arm(q);
         let spin = cross(self.w, arm);
         [
             self.v[0] + spin[0],
@@ -222,7 +227,7 @@ impl SupportBody {
 
     /// Inverse effective mass at `q` along `n`, and an upper bound of it across `n`.
     fn inv_masses(&self, q: [f64; 3], n: [f64; 3]) -> (f64, f64) {
-        let arm = [q[0] - self.com[0], q[1] - self.com[1], q[2] - self.com[2]];
+        let arm = self.arm(q);
         let an = cross(arm, n);
         let [a, _, _, d, _, f] = self.inv_inertia;
         (
@@ -325,8 +330,7 @@ fn axpy(y: &mut [f64; 3], a: f64, x: [f64; 3]) {
 /// projected back onto the Coulomb disc of radius `limit`; returns the new impulse and
 /// its change.
 fn coulomb(p_t: [f64; 3], m_t: f64, v: [f64; 3], n: [f64; 3], limit: f64) -> ([f64; 3], [f64; 3]) {
-    let vn = dot(v, n);
-    let vt = [v[0] - vn * n[0], v[1] - vn * n[1], v[2] - vn * n[2]];
+    let vt = tangential(v, n);
     let mut pt = [
         p_t[0] - m_t * vt[0],
         p_t[1] - m_t * vt[1],
@@ -341,6 +345,17 @@ fn coulomb(p_t: [f64; 3], m_t: f64, v: [f64; 3], n: [f64; 3], limit: f64) -> ([f
         };
     }
     (pt, [pt[0] - p_t[0], pt[1] - p_t[1], pt[2] - p_t[2]])
+}
+
+/// The part of `v` in the plane normal to the unit vector `n` (a warm start's tangential
+/// impulse carried onto this step's tangent plane).
+fn tangential(v: [f64; 3], n: [f64; 3]) -> [f64; 3] {
+    let along = dot(v, n);
+    [
+        v[0] - along * n[0],
+        v[1] - along * n[1],
+        v[2] - along * n[2],
+    ]
 }
 
 /// The impulse of a contact: `p_n` along its normal `n` plus its tangential `p_t`.
@@ -937,13 +952,7 @@ impl OwnPairs {
             } else {
                 0.0
             };
-            let t = pr.p_t;
-            let along = dot(t, nrm);
-            pr.p_t = [
-                t[0] - along * nrm[0],
-                t[1] - along * nrm[1],
-                t[2] - along * nrm[2],
-            ];
+            pr.p_t = tangential(pr.p_t, nrm);
             let (pn, pt) = (pr.p_n, pr.p_t);
             self.active.push(c as u32);
             let p = contact_impulse(pn, nrm, pt);
@@ -990,18 +999,7 @@ impl OwnPairs {
                     old += 1;
                 }
                 let (p_n, p_t, p_sum) = match self.walls_previous.get(old) {
-                    Some(q) if (q.k, q.side) == key => {
-                        let along = dot(q.p_t, n);
-                        (
-                            q.p_n,
-                            [
-                                q.p_t[0] - along * n[0],
-                                q.p_t[1] - along * n[1],
-                                q.p_t[2] - along * n[2],
-                            ],
-                            q.p_sum,
-                        )
-                    }
+                    Some(q) if (q.k, q.side) == key => (q.p_n, tangential(q.p_t, n), q.p_sum),
                     _ => (0.0, [0.0; 3], 0.0),
                 };
                 self.walls.push(WallContact {
@@ -1122,10 +1120,9 @@ impl OwnPairs {
                     && (q.k, q.key) == key
                 {
                     let n = self.walls[c].n;
-                    let along = dot(q.p_t, n);
                     self.walls[c].p_n = q.p_n;
                     self.walls[c].p_sum = q.p_sum;
-                    self.walls[c].p_t = [0, 1, 2].map(|a| q.p_t[a] - along * n[a]);
+                    self.walls[c].p_t = tangential(q.p_t, n);
                     let imp = contact_impulse(self.walls[c].p_n, n, self.walls[c].p_t);
                     if imp != [0.0; 3] {
                         self.push_wall(c, imp);
@@ -1204,8 +1201,7 @@ impl OwnPairs {
         }
         if w.sb != NO_BODY {
             let sb = &mut self.support_bodies[w.sb as usize];
-            let arm = [0, 1, 2].map(|a| w.q[a] - sb.com[a]);
-            let dw = sb.inv_inertia_times(cross(arm, p));
+            let dw = sb.inv_inertia_times(cross(sb.arm(w.q), p));
             for a in 0..3 {
                 sb.v[a] -= sb.inv_mass * p[a];
                 sb.w[a] -= dw[a];
