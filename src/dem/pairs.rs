@@ -4,7 +4,9 @@
 //! The particles' colliders get collision groups that filter particle–particle pairs
 //! ([`particle_groups`]): rapier's broad phase drops such a pair before it creates it
 //! (no contact-graph edge, no manifold), so rapier keeps only the particle–wall and
-//! particle–deck contacts. Before every rapier step [`OwnPairs::apply`]:
+//! particle–deck contacts; in the tray, whose deck and walls are planes we solve too
+//! ([`Supports`]), the particles collide with nothing ([`own_wall_groups`]) and rapier
+//! makes no particle contact at all. Before every rapier step [`OwnPairs::apply`]:
 //!
 //! 1. gathers the particles' positions and velocities into compact arrays (structure of
 //!    arrays, in the bed's order, which the spawn made spatial), and predicts the
@@ -27,20 +29,24 @@
 //!    particle–particle coefficient (an isotropic disc of radius `μ p_n`), then
 //!    rapier's end-of-step restitution on pairs new in the step that approached and
 //!    took an impulse (the separating speed driven to `e` times the approach speed).
-//!    The tray's deck and walls take part as frictionless support planes
-//!    ([`Supports`]), whose impulses are taken off again afterwards: without them a
-//!    heavy sphere landing on a light one that rests on the deck would be stopped
-//!    only as fast as the light one passes momentum on to rapier's deck contact, one
-//!    step at a time (millimetres of overlap when the bed settles);
+//!    The particles' supports take part in the same sweeps, with Coulomb friction and
+//!    the same restitution, and their impulses stay in the particles: in the tray the
+//!    deck and walls as planes ([`Supports`]), which are then the particles' only deck
+//!    and wall contacts, with friction solved in the unbiased relaxation only, as
+//!    rapier's solver does (`friction_in_bias_pass: false`);
 //! 5. writes the velocity change back into the rapier bodies, which rapier then steps
-//!    with gravity and the wall contacts.
+//!    with gravity (and, on the panel deck, its own contacts as the backstop).
 //!
 //! On the panel deck (the loaded machine, the identification rig) the supports are
-//! rapier's own contacts of the particles ([`OwnPairs::on_rapier_contacts`]), and they
-//! are kept ([`OwnPairs::keeping_supports`]): their impulses, with friction and
-//! restitution, stay in the particles, the panel segments take the reactions as free
-//! bodies whose velocities are predicted with what their joints did over the last
-//! step, and rapier's contacts remain as the backstop.
+//! rapier's own contacts of the particles ([`OwnPairs::on_rapier_contacts`]): the panel
+//! segments take the reactions as free bodies whose velocities are predicted with what
+//! their joints did over the last step, and rapier's contacts remain as the backstop.
+//!
+//! Supports whose impulses were taken off again before the write-back (the tray's
+//! first version) let a heavy sphere landing on a light one that rests on the deck be
+//! stopped only as fast as the light one passes momentum on to rapier's deck contact,
+//! one step at a time: overlaps up to 1.8 mm at the vibrated deck's impacts
+//! (docs/dem.md).
 //!
 //! [`OwnPairSettings`] can split the solve into substeps, as rapier's solver splits its
 //! step: each substep at `h = dt / substeps` takes gravity's share, warm-starts every
@@ -70,15 +76,6 @@ use super::{MaterialTag, OwnPairSettings, ParticleBed};
 /// Velocity iterations of the pair solve per step.
 pub const PAIR_ITERATIONS: usize = 4;
 
-/// Whether the support planes take friction in the pair solve. Off: with it a sphere
-/// wedged in a corner leans on the planes' friction in the solve while rapier's wall
-/// contacts, which never see those impulses, let it sink into its neighbour. (With
-/// the deck alone taking friction, two substeps brought the bed's observables nearer
-/// LIGGGHTS, but a small sphere wedged in a corner sank 1.2 mm into its neighbour
-/// in a settled bed, and a small pile's apex dropped 0.27 mm more than rapier's;
-/// docs/dem.md.)
-const WALL_FRICTION: bool = false;
-
 /// Skin of the pair list, in smallest radii: the list holds the pairs whose gap was
 /// below it at its last rebuild, and is rebuilt when two particles may have closed it.
 pub const PAIR_SKIN_RADII: f64 = 0.5;
@@ -90,6 +87,13 @@ pub fn particle_groups() -> InteractionGroups {
     InteractionGroups::new(Group::GROUP_2, !Group::GROUP_2, InteractionTestMode::And)
 }
 
+/// Collision groups of a particle collider whose deck and wall contacts are solved by
+/// [`OwnPairs`] too (the tray's [`Supports`]): member of group 2, colliding with
+/// nothing, so rapier makes no contact of it at all.
+pub fn own_wall_groups() -> InteractionGroups {
+    InteractionGroups::new(Group::GROUP_2, Group::NONE, InteractionTestMode::And)
+}
+
 /// The `side` of a [`WallContact`] taken from one of rapier's contact manifolds.
 const RAPIER_CONTACT: u8 = u8::MAX;
 
@@ -97,13 +101,15 @@ const RAPIER_CONTACT: u8 = u8::MAX;
 pub const PAIR_RELAXATIONS: usize = 1;
 
 /// The soft normal constraint of one pass: step, push-out rate, CFM factor and the
-/// push-out speed cap (0, 1 and 0: the unbiased relaxation).
+/// push-out speed cap (0, 1 and 0: the unbiased relaxation), and whether the pass
+/// solves friction.
 #[derive(Debug, Clone, Copy)]
 struct Softness {
     h: f64,
     erp_inv_dt: f64,
     cfm: f64,
     max_corr: f64,
+    friction: bool,
 }
 
 /// A particle pair of one step.
@@ -129,9 +135,9 @@ struct Pair {
     p_sum: f64,
 }
 
-/// The tray's deck and walls as the pair solve sees them: planes that support the
-/// particles while the pair impulses are found. Their own impulses stay rapier's: the
-/// pair solve forgets them before writing back (see [`OwnPairs::apply`]).
+/// The tray's deck and walls as the pair solve sees them: planes that are the
+/// particles' only deck and wall contacts, solved in the same sweeps as the pairs (see
+/// [`OwnPairs::apply`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Supports {
     /// Inner faces of the end walls at x = ±this, m.
@@ -273,9 +279,10 @@ pub struct OwnPairs {
     /// the particles ([`OwnPairs::on_rapier_contacts`]) instead of planes.
     colliders: Vec<ColliderHandle>,
     rapier_supports: bool,
-    /// Whether the supports' impulses stay in the particles (with friction and
-    /// restitution, their reactions on dynamic supports), instead of being taken off.
-    keep_supports: bool,
+    /// Whether friction is solved in the biased iterations too (the panel deck, as
+    /// measured there) or in the unbiased relaxation only (the tray's planes, rapier's
+    /// `friction_in_bias_pass: false`).
+    bias_friction: bool,
     /// The dynamic bodies the particles lean on this step (kept supports only).
     support_bodies: Vec<SupportBody>,
     /// Each support body's velocity (linear, angular) as the last write-back left it.
@@ -284,9 +291,6 @@ pub struct OwnPairs {
     retired: Vec<bool>,
     walls: Vec<WallContact>,
     walls_previous: Vec<WallContact>,
-    /// Impulse and angular-velocity change the support planes gave each particle.
-    wall_dv: Vec<[f64; 3]>,
-    wall_dw: Vec<[f64; 3]>,
     /// The settings asked for, and those of the present step (the defaults while
     /// settling, see [`OwnPairs::set_settling`]).
     configured: OwnPairSettings,
@@ -374,16 +378,21 @@ fn scaled(a: f64, x: [f64; 3]) -> [f64; 3] {
 impl OwnPairs {
     /// The pair solver of `bed` in `world`; gives the particles' colliders
     /// [`particle_groups`], so rapier stops making particle–particle contacts.
-    /// `supports`: the tray's deck and walls, which the pair solve leans on (without
-    /// them a heavy particle landing on a light one resting on the deck would be
-    /// stopped only as fast as the light one can pass momentum on: one step at a time).
+    /// `supports`: the tray's deck and walls as planes, which then become the
+    /// particles' only deck and wall contacts ([`own_wall_groups`]: rapier makes no
+    /// particle contact), solved in the same sweeps as the pairs with friction in the
+    /// relaxation only.
     pub fn new(world: &mut PhysicsWorld, bed: &ParticleBed, supports: Option<Supports>) -> Self {
         let n = bed.len();
         let mut radius = Vec::with_capacity(n);
         let mut inv_mass = Vec::with_capacity(n);
         let mut inv_inertia = Vec::with_capacity(n);
         for (k, (&b, &c)) in bed.bodies.iter().zip(&bed.colliders).enumerate() {
-            world.colliders[c].set_collision_groups(particle_groups());
+            world.colliders[c].set_collision_groups(if supports.is_some() {
+                own_wall_groups()
+            } else {
+                particle_groups()
+            });
             let r = bed.spawned[k].radius_m;
             let m = world.bodies[b].mass();
             radius.push(r);
@@ -419,14 +428,12 @@ impl OwnPairs {
             supports,
             colliders: bed.colliders.clone(),
             rapier_supports: false,
-            keep_supports: false,
+            bias_friction: supports.is_none(),
             support_bodies: Vec::new(),
             support_memory: Vec::new(),
             retired: vec![false; n],
             walls: Vec::new(),
             walls_previous: Vec::new(),
-            wall_dv: vec![[0.0; 3]; n],
-            wall_dw: vec![[0.0; 3]; n],
             configured: OwnPairSettings::default(),
             settings: OwnPairSettings::default(),
             settling: false,
@@ -438,29 +445,20 @@ impl OwnPairs {
     /// particles with everything else (panel segments, baffles, walls). Those come from
     /// the manifolds of rapier's last narrow phase: each point's surface point and
     /// normal on the other collider, carried to the colliders' present poses, and the
-    /// gap re-computed from the particle's present centre. The supports are kept
-    /// ([`OwnPairs::keeping_supports`]): taken off, as the tray's planes are, rapier's
-    /// segment contacts and joints would push the bottom particles into those above
-    /// after the pair solve (0.2–0.9 mm of overlap against rapier's pairs' 5–70 µm in
-    /// a bed of 300 landing on the running panel). Rapier's own contacts stay as the
-    /// backstop. A contact that appears within the coming step supports from the next
-    /// one.
+    /// gap re-computed from the particle's present centre. The supports' impulses stay
+    /// in the particles, with Coulomb friction and restitution like the pairs: taken
+    /// off again before the write-back, rapier's segment contacts and joints would
+    /// push the bottom particles into those above after the pair solve (0.2–0.9 mm of
+    /// overlap against rapier's pairs' 5–70 µm in a bed of 300 landing on the running
+    /// panel). A dynamic support (a panel segment) is a free body in the solve that
+    /// takes the reactions, its velocity predicted with the change its joints and
+    /// gravity gave it over the last step; rapier's contacts stay as the backstop and
+    /// find the particles at rest on their supports. A contact that appears within the
+    /// coming step supports from the next one.
     pub fn on_rapier_contacts(world: &mut PhysicsWorld, bed: &ParticleBed) -> Self {
         let mut own = Self::new(world, bed, None);
         own.rapier_supports = true;
-        own.keep_supports = true;
         own
-    }
-
-    /// The same solver keeping the supports' impulses in the particles (`true`), or
-    /// taking them off before the write-back (`false`, the tray's default). Kept, the
-    /// supports take Coulomb friction and restitution like the pairs, and a dynamic
-    /// support (a panel segment) is a free body in the solve that takes the reactions,
-    /// its velocity predicted with the change its joints and gravity gave it over the
-    /// last step; rapier's contacts then find the particles at rest on their supports.
-    pub fn keeping_supports(mut self, keep: bool) -> Self {
-        self.keep_supports = keep;
-        self
     }
 
     /// Forget particle `k`, removed from the world (passed or lost): it takes part in
@@ -491,11 +489,11 @@ impl OwnPairs {
 
     /// Solve the particle pairs of the coming step of `world` (its `dt`, gravity and
     /// contact softness) and write the velocity changes into the bodies. Call it right
-    /// before rapier's step. With [`Supports`] and the `deck`'s motion the particles
-    /// lean on the deck and walls during the solve (same soft normal constraint,
-    /// Coulomb friction with the table's coefficients, warm-started); what those planes
-    /// gave is taken off again before the write-back, so only the pair impulses reach
-    /// the bodies and rapier's own wall contacts carry the load.
+    /// before rapier's step. With [`Supports`] and the `deck`'s motion the deck and
+    /// walls are solved in the same sweeps (same soft normal constraint, Coulomb
+    /// friction with the table's coefficients in the relaxation, restitution,
+    /// warm-started), and their impulses reach the bodies with the pairs': rapier makes
+    /// no particle contact then.
     pub fn apply(&mut self, world: &mut PhysicsWorld, deck: Option<DeckMotion>) {
         let n = self.bodies.len();
         if n == 0 {
@@ -524,8 +522,6 @@ impl OwnPairs {
             self.ang0[k] = [w.x, w.y, w.z];
             self.vel[k] = [v.x + g[0] * h, v.y + g[1] * h, v.z + g[2] * h];
             self.ang[k] = self.ang0[k];
-            self.wall_dv[k] = [0.0; 3];
-            self.wall_dw[k] = [0.0; 3];
             vmax = vmax.max(dot(self.vel[k], self.vel[k]));
             let d = [
                 self.pos[k][0] - self.anchor[k][0],
@@ -553,12 +549,14 @@ impl OwnPairs {
             erp_inv_dt: ip.contact_softness.erp_inv_dt(h),
             cfm: ip.contact_softness.cfm_factor(h),
             max_corr: ip.max_corrective_velocity(),
+            friction: self.bias_friction,
         };
         let relax = Softness {
             h,
             erp_inv_dt: 0.0,
             cfm: 1.0,
             max_corr: 0.0,
+            friction: true,
         };
         for s in 0..substeps {
             if s > 0 {
@@ -578,23 +576,18 @@ impl OwnPairs {
                     self.solve_wall(c, &biased);
                 }
             }
-            // What the pair impulses' push-out moves the particles by (the velocity of
-            // the biased solve, less the planes'), before the unbiased relaxation takes
-            // the push-out velocity off again (rapier's substep: solve, integrate,
-            // relax). Over several substeps the sum of the substeps' biased velocities,
-            // gravity's ramp taken out (rapier integrates gravity itself).
-            let planes = if self.keep_supports { 0.0 } else { 1.0 };
+            // What the push-out moves the particles by (the velocity of the biased
+            // solve), before the unbiased relaxation takes the push-out velocity off
+            // again (rapier's substep: solve, integrate, relax). Over several substeps
+            // the sum of the substeps' biased velocities, gravity's ramp taken out
+            // (rapier integrates gravity itself).
             if substeps == 1 {
-                for k in 0..n {
-                    for a in 0..3 {
-                        self.shift[k][a] = self.vel[k][a] - planes * self.wall_dv[k][a];
-                    }
-                }
+                self.shift.copy_from_slice(&self.vel);
             } else {
                 let ramp = h * (substeps - s - 1) as f64;
                 for k in 0..n {
                     for a in 0..3 {
-                        let v = self.vel[k][a] - planes * self.wall_dv[k][a] + g[a] * ramp;
+                        let v = self.vel[k][a] + g[a] * ramp;
                         self.shift[k][a] = if s == 0 { v } else { self.shift[k][a] + v };
                     }
                 }
@@ -621,42 +614,31 @@ impl OwnPairs {
                 let pr = &mut self.pairs[c];
                 pr.p_sum = if s == 0 { pr.p_n } else { pr.p_sum + pr.p_n };
             }
-            if self.keep_supports {
-                for w in &mut self.walls {
-                    w.p_sum = if s == 0 { w.p_n } else { w.p_sum + w.p_n };
-                }
+            for w in &mut self.walls {
+                w.p_sum = if s == 0 { w.p_n } else { w.p_sum + w.p_n };
             }
         }
         for a in 0..self.active.len() {
             self.solve_restitution(self.active[a] as usize);
         }
-        if self.keep_supports {
-            for c in 0..self.walls.len() {
-                self.solve_wall_restitution(c);
-            }
-            // The reactions on the dynamic supports (panel segments): their velocity
-            // changes in the solve.
-            self.support_memory.clear();
-            for sb in &self.support_bodies {
-                let b = &mut world.bodies[sb.handle];
-                let (v, w) = (b.linvel(), b.angvel());
-                let dv = [0, 1, 2].map(|a| sb.v[a] - sb.v0[a]);
-                let dw = [0, 1, 2].map(|a| sb.w[a] - sb.w0[a]);
-                let (v, w) = (
-                    [v.x + dv[0], v.y + dv[1], v.z + dv[2]],
-                    [w.x + dw[0], w.y + dw[1], w.z + dw[2]],
-                );
-                self.support_memory.push((sb.handle, v, w));
-                b.set_linvel(Vector::new(v[0], v[1], v[2]), true);
-                b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
-            }
-        } else {
-            for k in 0..n {
-                for a in 0..3 {
-                    self.vel[k][a] -= self.wall_dv[k][a];
-                    self.ang[k][a] -= self.wall_dw[k][a];
-                }
-            }
+        for c in 0..self.walls.len() {
+            self.solve_wall_restitution(c);
+        }
+        // The reactions on the dynamic supports (panel segments): their velocity
+        // changes in the solve.
+        self.support_memory.clear();
+        for sb in &self.support_bodies {
+            let b = &mut world.bodies[sb.handle];
+            let (v, w) = (b.linvel(), b.angvel());
+            let dv = [0, 1, 2].map(|a| sb.v[a] - sb.v0[a]);
+            let dw = [0, 1, 2].map(|a| sb.w[a] - sb.w0[a]);
+            let (v, w) = (
+                [v.x + dv[0], v.y + dv[1], v.z + dv[2]],
+                [w.x + dw[0], w.y + dw[1], w.z + dw[2]],
+            );
+            self.support_memory.push((sb.handle, v, w));
+            b.set_linvel(Vector::new(v[0], v[1], v[2]), true);
+            b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
         }
         let ns = substeps as f64;
         for k in 0..n {
@@ -1054,9 +1036,7 @@ impl OwnPairs {
                 let handle = co.parent();
                 let body = handle.and_then(|b| world.bodies.get(b));
                 let sb = match (handle, body) {
-                    (Some(h), Some(b)) if self.keep_supports && b.is_dynamic() => {
-                        self.support_body(h, b)
-                    }
+                    (Some(h), Some(b)) if b.is_dynamic() => self.support_body(h, b),
                     _ => NO_BODY,
                 };
                 let index = u64::from(other.into_raw_parts().0);
@@ -1153,9 +1133,6 @@ impl OwnPairs {
     /// contact that bore no impulse over the last step and approaches fast enough to
     /// touch within `dt` bounces (rapier's rule, as for the pairs).
     fn wall_seed(&mut self, c: usize, dt: f64) {
-        if !self.keep_supports {
-            return;
-        }
         let w = self.walls[c];
         let k = w.k as usize;
         let v = [0, 1, 2].map(|a| self.vel[k][a] - w.wall_v[a]);
@@ -1168,7 +1145,7 @@ impl OwnPairs {
         };
     }
 
-    /// Rapier's end-of-step restitution on kept support contact `c`.
+    /// Rapier's end-of-step restitution on support contact `c`.
     fn solve_wall_restitution(&mut self, c: usize) {
         let w = self.walls[c];
         if !(w.seed < 0.0 && w.p_sum > 0.0) {
@@ -1196,8 +1173,6 @@ impl OwnPairs {
         for a in 0..3 {
             self.vel[k][a] += dv[a];
             self.ang[k][a] += dw[a];
-            self.wall_dv[k][a] += dv[a];
-            self.wall_dw[k][a] += dw[a];
         }
         if w.sb != NO_BODY {
             let sb = &mut self.support_bodies[w.sb as usize];
@@ -1279,6 +1254,7 @@ impl OwnPairs {
             erp_inv_dt,
             cfm,
             max_corr,
+            friction,
         } = *soft;
         let w = self.walls[c];
         let k = w.k as usize;
@@ -1301,7 +1277,7 @@ impl OwnPairs {
         if dp != 0.0 {
             self.push_wall(c, scaled(dp, w.n));
         }
-        if !(WALL_FRICTION || self.keep_supports) {
+        if !friction {
             return;
         }
         let (pt, dpt) = coulomb(w.p_t, m_t, vrel(self), w.n, w.mu * p_n);
@@ -1343,6 +1319,7 @@ impl OwnPairs {
             erp_inv_dt,
             cfm,
             max_corr,
+            friction,
         } = *soft;
         let pr = self.pairs[c];
         let vrel = self.relative_velocity(c);
@@ -1354,6 +1331,9 @@ impl OwnPairs {
         self.pairs[c].p_n = p_n;
         if dp != 0.0 {
             self.push(c, scaled(dp, pr.n));
+        }
+        if !friction {
+            return;
         }
         let vrel = self.relative_velocity(c);
         let (pt, dpt) = coulomb(pr.p_t, pr.m_t, vrel, pr.n, self.friction * p_n);

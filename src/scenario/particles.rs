@@ -334,8 +334,9 @@ pub enum PairContacts {
     #[default]
     Rapier,
     /// flipflow's own pair solver on compact arrays (`crate::dem::OwnPairs`); the
-    /// particles stay rapier bodies and their wall contacts stay rapier's. The tray
-    /// world (one f64 world), the loaded machine and the identification rig (the
-    /// panel deck, leaning on rapier's particle–panel and particle–wall contacts).
+    /// particles stay rapier bodies. The tray world (one f64 world: its deck and walls
+    /// are solved with the pairs, rapier makes no particle contact), the loaded machine
+    /// and the identification rig (the panel deck, leaning on rapier's particle–panel
+    /// and particle–wall contacts, which rapier keeps).
     Own,
 }

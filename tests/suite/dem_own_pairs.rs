@@ -1,8 +1,11 @@
 //! Particle pairs of our own (`particles.pair_contacts: Own`, `dem::OwnPairs`): the
 //! tray stays deterministic, a settled bed neither sinks into itself nor loses
-//! particles through the deck, head-on impacts give the restitution, sliding impacts
-//! the Coulomb friction, a small pile comes to rest holding its apex as well as
-//! rapier's, and the scenario refuses `Own` where it is not stepped.
+//! particles through the deck, a vibrated bed overlaps no deeper than rapier's at the
+//! deck's impacts, a sphere dropped on the deck (our own plane: rapier makes no
+//! particle contact) rebounds with the restitution, head-on impacts give the
+//! restitution, sliding impacts the Coulomb friction, a small pile comes to rest
+//! holding its apex as well as rapier's, and the scenario refuses `Own` where it is
+//! not stepped.
 
 use flipflow::dem::{
     MaterialTag, OwnPairSettings, OwnPairs, PairContacts, ParticleBed, ParticlesConfig,
@@ -114,6 +117,83 @@ fn a_settled_bed_does_not_sink_into_itself_or_through_the_deck() {
         assert_eq!(t.screening.passed_total(), 0);
         let s = t.own_pairs.as_ref().unwrap().stats();
         assert!(s.touching > 400, "{s:?}: the bed's contacts are ours");
+    }
+}
+
+/// The largest pair overlap of the vibrated 800-particle bed, sampled every 25 steps
+/// over 0.5 s (12.5 periods) after settling, m.
+fn vibrated_overlap(particles: &ParticlesConfig) -> f64 {
+    let mut t = Tray::new(particles, &TrayConfig::default(), 1).unwrap();
+    t.settle(0.35, 1e-3);
+    let r: Vec<f64> = t.bed.spawned.iter().map(|p| p.radius_m).collect();
+    let mut largest: f64 = 0.0;
+    for _ in 0..100 {
+        t.run(25, 25);
+        let c = t.bed.centers_m(&t.world);
+        largest = largest.max(crate::common::pair_overlaps(&c, &r, 0.0).1);
+    }
+    largest
+}
+
+/// The deck's impacts on the vibrated bed: our pairs, solved with the deck and walls in
+/// the same sweeps, overlap no deeper than rapier's (pairs whose deck was rapier's,
+/// solved after ours, reached 1.8 mm there: the deck's reaction came one step late).
+#[test]
+fn a_vibrated_bed_overlaps_no_deeper_than_rapiers_at_the_impacts() {
+    let rapier = vibrated_overlap(&ParticlesConfig::paper());
+    for settings in settings() {
+        let own = vibrated_overlap(&own_with(800, settings));
+        eprintln!("vibrated bed, largest overlap: own {settings:?} {own:e} m, rapier {rapier:e} m");
+        assert!(
+            own < 1.5 * rapier,
+            "{settings:?}: largest overlap {own:e} m against rapier's {rapier:e} m"
+        );
+    }
+}
+
+/// A 7.5 mm sphere dropped 20 mm onto the still deck leaves it at the restitution times
+/// its impact speed, and rapier makes no contact of it (the deck is our plane).
+#[test]
+fn a_sphere_dropped_on_the_deck_rebounds_with_the_restitution() {
+    let r = 7.5e-3;
+    let still = TrayConfig {
+        amplitude_m: 0.0,
+        ..TrayConfig::default()
+    };
+    for settings in settings() {
+        let mut config = own_with(1, settings);
+        config.size_classes = vec![flipflow::dem::SizeClass {
+            radius_m: r,
+            fraction: 1.0,
+        }];
+        for e in [0.3, 0.5, 0.8] {
+            config.restitution = e;
+            let mut t = Tray::new(&config, &still, 1).unwrap();
+            let b = t.bed.bodies[0];
+            t.world.bodies[b].set_translation(Vector::new(0.0, r + 0.02, 0.0), true);
+            t.world.bodies[b].set_linvel(Vector::new(0.0, 0.0, 0.0), true);
+            let (mut down, mut up) = (0.0f64, 0.0f64);
+            for _ in 0..600 {
+                t.run(1, 1);
+                let vy = t.world.bodies[b].linvel().y;
+                if up == 0.0 {
+                    down = down.min(vy);
+                }
+                if vy > 0.0 {
+                    up = up.max(vy);
+                }
+                if up > 0.0 && vy < 0.0 {
+                    break;
+                }
+            }
+            assert!(down < -0.6, "{settings:?}: impact speed {down} m/s");
+            let ratio = up / -down;
+            assert!(
+                (ratio - e).abs() < 0.03 * e,
+                "{settings:?}, e = {e}: rebound/impact {ratio} ({up} / {down} m/s)"
+            );
+            assert_eq!(t.world.narrow_phase.contact_pairs().count(), 0);
+        }
     }
 }
 
