@@ -16,8 +16,8 @@
 //!    `i < j`, with its impulses; rebuilt by a counting sort of the particles into a
 //!    uniform grid (cell: two largest radii plus the skin) once two particles may
 //!    have closed the skin since; a pair takes part in a step when its gap is below
-//!    rapier's prediction distance plus what the fastest two particles close in one
-//!    step;
+//!    rapier's prediction distance (in the tray, as rapier's narrow phase) or below
+//!    it plus what the fastest two particles close in one step (on the panel deck);
 //! 3. warm-starts each such pair with its normal and (world-space, projected on the new
 //!    tangent plane) tangential impulses of the previous step; a pair out of reach
 //!    forgets them;
@@ -530,14 +530,24 @@ impl OwnPairs {
             ];
             moved = moved.max(dot(d, d));
         }
-        // A pair takes part when its gap is below rapier's prediction distance plus what
-        // the fastest two particles close in one step; the list holds every pair within
+        // On the panel deck a pair takes part when its gap is below rapier's prediction
+        // distance plus what the fastest two particles close in one step (in the tray,
+        // below the prediction distance alone); the list holds every pair within
         // the skin of the last rebuild, so it is rebuilt once two particles may have
         // closed the rest of the skin since.
         let reach = ip.prediction_distance() + 2.0 * vmax.sqrt() * dt;
         if !self.built || 2.0 * moved.sqrt() + reach > self.skin {
             self.rebuild((self.skin).max(2.0 * reach));
         }
+        // With our own walls a contact takes part only within rapier's prediction
+        // distance, as rapier's narrow phase gives it (a faster pair is met a step
+        // later, overlapping by what it closed beyond that distance); the wider reach
+        // brought the tray's bed a little livelier than rapier's pairs (docs/dem.md).
+        let reach = if self.supports.is_some() {
+            ip.prediction_distance()
+        } else {
+            reach
+        };
         self.prepare(reach, dt);
         if self.rapier_supports {
             self.prepare_contacts(world, reach, dt);
