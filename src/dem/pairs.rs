@@ -5,8 +5,9 @@
 //! ([`particle_groups`]): rapier's broad phase drops such a pair before it creates it
 //! (no contact-graph edge, no manifold), so rapier keeps only the particle–wall and
 //! particle–deck contacts; in the tray, whose deck and walls are planes we solve too
-//! ([`Supports`]), the particles collide with nothing ([`own_wall_groups`]) and rapier
-//! makes no particle contact at all. Before every rapier step [`OwnPairs::apply`]:
+//! ([`Supports`]), the particles' colliders leave rapier's world (their mass stays on
+//! the bodies): rapier makes no particle contact at all and keeps no particle in its
+//! broad phase. Before every rapier step [`OwnPairs::apply`]:
 //!
 //! 1. gathers the particles' positions and velocities into compact arrays (structure of
 //!    arrays, in the bed's order, which the spawn made spatial), and predicts the
@@ -67,8 +68,8 @@
 //! order: the same input gives bit-identical output.
 
 use rapier3d_f64::prelude::{
-    ColliderHandle, Group, InteractionGroups, InteractionTestMode, PhysicsWorld, RigidBodyHandle,
-    Vector,
+    ColliderHandle, Group, InteractionGroups, InteractionTestMode, MassProperties, PhysicsWorld,
+    RigidBodyHandle, Vector,
 };
 
 use super::{MaterialTag, OwnPairSettings, ParticleBed};
@@ -85,13 +86,6 @@ pub const PAIR_SKIN_RADII: f64 = 0.5;
 /// segments are group 1 and its walls group 3, both filtering for group 2).
 pub fn particle_groups() -> InteractionGroups {
     InteractionGroups::new(Group::GROUP_2, !Group::GROUP_2, InteractionTestMode::And)
-}
-
-/// Collision groups of a particle collider whose deck and wall contacts are solved by
-/// [`OwnPairs`] too (the tray's [`Supports`]): member of group 2, colliding with
-/// nothing, so rapier makes no contact of it at all.
-pub fn own_wall_groups() -> InteractionGroups {
-    InteractionGroups::new(Group::GROUP_2, Group::NONE, InteractionTestMode::And)
 }
 
 /// The `side` of a [`WallContact`] taken from one of rapier's contact manifolds.
@@ -379,21 +373,25 @@ impl OwnPairs {
     /// The pair solver of `bed` in `world`; gives the particles' colliders
     /// [`particle_groups`], so rapier stops making particle–particle contacts.
     /// `supports`: the tray's deck and walls as planes, which then become the
-    /// particles' only deck and wall contacts ([`own_wall_groups`]: rapier makes no
-    /// particle contact), solved in the same sweeps as the pairs with friction in the
-    /// relaxation only.
+    /// particles' only deck and wall contacts, solved in the same sweeps as the pairs
+    /// with friction in the relaxation only; the particles' colliders are then taken
+    /// out of `world` (their mass properties set on the bodies instead), so rapier
+    /// neither makes their contacts nor keeps them in its broad phase, and
+    /// `bed.colliders` no longer name colliders of `world`.
     pub fn new(world: &mut PhysicsWorld, bed: &ParticleBed, supports: Option<Supports>) -> Self {
         let n = bed.len();
         let mut radius = Vec::with_capacity(n);
         let mut inv_mass = Vec::with_capacity(n);
         let mut inv_inertia = Vec::with_capacity(n);
         for (k, (&b, &c)) in bed.bodies.iter().zip(&bed.colliders).enumerate() {
-            world.colliders[c].set_collision_groups(if supports.is_some() {
-                own_wall_groups()
-            } else {
-                particle_groups()
-            });
             let r = bed.spawned[k].radius_m;
+            if supports.is_some() {
+                let props = MassProperties::from_ball(world.colliders[c].density(), r);
+                world.bodies[b].set_additional_mass_properties(props, true);
+                world.remove_collider(c);
+            } else {
+                world.colliders[c].set_collision_groups(particle_groups());
+            }
             let m = world.bodies[b].mass();
             radius.push(r);
             inv_mass.push(1.0 / m);
