@@ -370,9 +370,9 @@ fn scaled(a: f64, x: [f64; 3]) -> [f64; 3] {
 }
 
 impl OwnPairs {
-    /// The pair solver of `bed` in `world`; gives the particles' colliders
-    /// [`particle_groups`], so rapier stops making particle–particle contacts.
-    /// `supports`: the tray's deck and walls as planes, which then become the
+    /// The pair solver of `bed` in `world`; without `supports` gives the particles'
+    /// colliders [`particle_groups`], so rapier stops making particle–particle
+    /// contacts. `supports`: the tray's deck and walls as planes, which then become the
     /// particles' only deck and wall contacts, solved in the same sweeps as the pairs
     /// with friction in the relaxation only; the particles' colliders are then taken
     /// out of `world` (their mass properties set on the bodies instead), so rapier
