@@ -273,10 +273,13 @@ pub struct OwnPairs {
     /// the particles ([`OwnPairs::on_rapier_contacts`]) instead of planes.
     colliders: Vec<ColliderHandle>,
     rapier_supports: bool,
-    /// Whether friction is solved in the biased iterations too (the panel deck, as
-    /// measured there) or in the unbiased relaxation only (the tray's planes, rapier's
-    /// `friction_in_bias_pass: false`).
-    bias_friction: bool,
+    /// Whether every contact follows rapier's rules (the tray, whose planes are the
+    /// particles' only contacts): friction in the unbiased relaxation only (rapier's
+    /// `friction_in_bias_pass: false`) and a contact taking part within rapier's
+    /// prediction distance. Otherwise (the panel deck, as it was measured) friction in
+    /// both passes and the prediction distance plus what the fastest two particles
+    /// close in a step.
+    rapier_rules: bool,
     /// The dynamic bodies the particles lean on this step (kept supports only).
     support_bodies: Vec<SupportBody>,
     /// Each support body's velocity (linear, angular) as the last write-back left it.
@@ -426,7 +429,7 @@ impl OwnPairs {
             supports,
             colliders: bed.colliders.clone(),
             rapier_supports: false,
-            bias_friction: supports.is_none(),
+            rapier_rules: supports.is_some(),
             support_bodies: Vec::new(),
             support_memory: Vec::new(),
             retired: vec![false; n],
@@ -528,23 +531,23 @@ impl OwnPairs {
             ];
             moved = moved.max(dot(d, d));
         }
-        // On the panel deck a pair takes part when its gap is below rapier's prediction
-        // distance plus what the fastest two particles close in one step (in the tray,
-        // below the prediction distance alone); the list holds every pair within
-        // the skin of the last rebuild, so it is rebuilt once two particles may have
-        // closed the rest of the skin since.
-        let reach = ip.prediction_distance() + 2.0 * vmax.sqrt() * dt;
-        if !self.built || 2.0 * moved.sqrt() + reach > self.skin {
-            self.rebuild((self.skin).max(2.0 * reach));
+        // The list holds every pair within the skin of the last rebuild, so it is
+        // rebuilt once two particles may have closed the rest of the skin since, less
+        // what the fastest two close in this step. A contact takes part in the step
+        // within rapier's prediction distance, as rapier's narrow phase gives it (a
+        // faster pair is met a step later, overlapping by what it closed beyond it),
+        // or, on the panel deck, within that plus the fastest two's closing (the
+        // tray's bed came out a little livelier than with rapier's pairs with it,
+        // docs/dem.md).
+        let closing = 2.0 * vmax.sqrt() * dt;
+        let list_reach = ip.prediction_distance() + closing;
+        if !self.built || 2.0 * moved.sqrt() + list_reach > self.skin {
+            self.rebuild((self.skin).max(2.0 * list_reach));
         }
-        // With our own walls a contact takes part only within rapier's prediction
-        // distance, as rapier's narrow phase gives it (a faster pair is met a step
-        // later, overlapping by what it closed beyond that distance); the wider reach
-        // brought the tray's bed a little livelier than rapier's pairs (docs/dem.md).
-        let reach = if self.supports.is_some() {
+        let reach = if self.rapier_rules {
             ip.prediction_distance()
         } else {
-            reach
+            list_reach
         };
         self.prepare(reach, dt);
         if self.rapier_supports {
@@ -557,7 +560,7 @@ impl OwnPairs {
             erp_inv_dt: ip.contact_softness.erp_inv_dt(h),
             cfm: ip.contact_softness.cfm_factor(h),
             max_corr: ip.max_corrective_velocity(),
-            friction: self.bias_friction,
+            friction: !self.rapier_rules,
         };
         let relax = Softness {
             h,

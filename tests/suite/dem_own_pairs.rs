@@ -186,7 +186,12 @@ fn a_sphere_dropped_on_the_deck_rebounds_with_the_restitution() {
                     break;
                 }
             }
-            assert!(down < -0.6, "{settings:?}: impact speed {down} m/s");
+            // Free fall from 20 mm: the impact speed is √(2 g h).
+            let fall = (2.0 * flipflow::constants::GRAVITY_M_S2 * 0.02).sqrt();
+            assert!(
+                (-down - fall).abs() < 0.02 * fall,
+                "{settings:?}: impact speed {down} m/s, free fall {fall} m/s"
+            );
             let ratio = up / -down;
             assert!(
                 (ratio - e).abs() < 0.03 * e,
