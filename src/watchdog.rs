@@ -135,12 +135,14 @@ pub fn check_positions(
     for (i, p) in positions {
         let d = [p[0] - origin_m[0], p[1] - origin_m[1], p[2] - origin_m[2]];
         let r = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        let body = format!("{what} {i}");
+        // The body's name only for a finding: formatting it for every body of every
+        // step cost 2 % of a DEM step.
+        let body = || format!("{what} {i}");
         if !r.is_finite() {
             return Some(Divergence::non_finite(
                 time_s,
                 step,
-                &body,
+                &body(),
                 "position (m)",
                 r,
             ));
@@ -149,7 +151,7 @@ pub fn check_positions(
             return Some(Divergence::beyond(
                 time_s,
                 step,
-                &body,
+                &body(),
                 "distance from the deck (m)",
                 r,
                 radius_m,

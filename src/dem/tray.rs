@@ -249,6 +249,8 @@ pub struct Tray {
     step: u64,
     /// The watchdog's finding, if it stopped the tray.
     divergence: Option<Divergence>,
+    /// The particles' centres after the last step, m (reused buffer).
+    positions: Vec<[f64; 3]>,
 }
 
 impl Tray {
@@ -295,6 +297,7 @@ impl Tray {
             config: config.clone(),
             step: 0,
             divergence: None,
+            positions: Vec::new(),
         })
     }
 
@@ -370,16 +373,18 @@ impl Tray {
         self.step_rapier(self.deck_y_m(self.time_s()), y);
         self.step += 1;
         let bottom = y - self.config.thickness_m;
-        for (i, &h) in self.bed.bodies.iter().enumerate() {
-            let p = self.world.bodies[h].translation();
-            self.screening.observe(i, [p.x, p.y, p.z], bottom);
+        // One pass through rapier's bodies for the screening counter and the watchdog.
+        let bodies = &self.world.bodies;
+        self.positions.clear();
+        self.positions.extend(self.bed.bodies.iter().map(|h| {
+            let p = bodies[*h].translation();
+            [p.x, p.y, p.z]
+        }));
+        for (i, &p) in self.positions.iter().enumerate() {
+            self.screening.observe(i, p, bottom);
         }
         if self.divergence.is_none() {
-            let bodies = &self.world.bodies;
-            let positions = self.bed.bodies.iter().enumerate().map(|(i, h)| {
-                let p = bodies[*h].translation();
-                (i, [p.x, p.y, p.z])
-            });
+            let positions = self.positions.iter().copied().enumerate();
             // A particle that passed an aperture or went over a wall falls freely.
             let world = watchdog::World {
                 origin_m: [0.0; 3],
