@@ -280,6 +280,10 @@ pub struct OwnPairs {
     /// both passes and the prediction distance plus what the fastest two particles
     /// close in a step.
     rapier_rules: bool,
+    /// The solver substeps whose integration of gravity the write-back reproduces while
+    /// rapier steps the particles in one (the tray: rapier has no particle contact to
+    /// solve, see [`OwnPairs::new`]); 1 where rapier keeps its own substeps.
+    gravity_substeps: usize,
     /// The dynamic bodies the particles lean on this step (kept supports only).
     support_bodies: Vec<SupportBody>,
     /// Each support body's velocity (linear, angular) as the last write-back left it.
@@ -383,6 +387,21 @@ impl OwnPairs {
     /// `bed.colliders` no longer name colliders of `world`.
     pub fn new(world: &mut PhysicsWorld, bed: &ParticleBed, supports: Option<Supports>) -> Self {
         let n = bed.len();
+        // With the planes rapier has nothing left to solve for the particles, but its
+        // substeps still integrate every body, twice per step at the default: rapier
+        // steps them once and the write-back adds what the substeps' finer gravity ramp
+        // would have moved them by (0.79x the CPU per particle-step at 12 800, 0.9x at
+        // 800; docs/dem.md). A world with other dynamic bodies keeps its substeps.
+        // Nor has its continuous collision detection anything to sweep (the particles
+        // have no collider), but it measures every dynamic body's motion after the solve
+        // unless it is off.
+        let ip = &mut world.integration_parameters;
+        let gravity_substeps = if supports.is_some() {
+            ip.max_ccd_substeps = 0;
+            std::mem::replace(&mut ip.num_solver_iterations, 1).max(1)
+        } else {
+            1
+        };
         let mut radius = Vec::with_capacity(n);
         let mut inv_mass = Vec::with_capacity(n);
         let mut inv_inertia = Vec::with_capacity(n);
@@ -430,6 +449,7 @@ impl OwnPairs {
             colliders: bed.colliders.clone(),
             rapier_supports: false,
             rapier_rules: supports.is_some(),
+            gravity_substeps,
             support_bodies: Vec::new(),
             support_memory: Vec::new(),
             retired: vec![false; n],
@@ -652,6 +672,10 @@ impl OwnPairs {
             b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
         }
         let ns = substeps as f64;
+        // Rapier's S substeps move a body by v dt + g dt² (S + 1) / (2 S) (each adds
+        // g h, then moves by the velocity for h); its one substep by v dt + g dt².
+        let s_g = self.gravity_substeps as f64;
+        let ramp = [0, 1, 2].map(|a| -g[a] * dt * dt * (s_g - 1.0) / (2.0 * s_g));
         for k in 0..n {
             if self.retired[k] {
                 continue;
@@ -661,22 +685,27 @@ impl OwnPairs {
                 self.vel[k][1] - g[1] * dt - self.vel0[k][1],
                 self.vel[k][2] - g[2] * dt - self.vel0[k][2],
             ];
+            let b = &mut world.bodies[self.bodies[k]];
             if dv == [0.0; 3] && self.ang[k] == self.ang0[k] {
+                if ramp != [0.0; 3] {
+                    let p = b.translation();
+                    let p = [p.x + ramp[0], p.y + ramp[1], p.z + ramp[2]];
+                    b.set_translation(Vector::new(p[0], p[1], p[2]), true);
+                }
                 continue;
             }
-            let b = &mut world.bodies[self.bodies[k]];
             let (v, w) = (self.vel0[k], self.ang[k]);
             let dx = if substeps == 1 {
                 [
-                    (self.shift[k][0] - self.vel[k][0]) * h,
-                    (self.shift[k][1] - self.vel[k][1]) * h,
-                    (self.shift[k][2] - self.vel[k][2]) * h,
+                    (self.shift[k][0] - self.vel[k][0]) * h + ramp[0],
+                    (self.shift[k][1] - self.vel[k][1]) * h + ramp[1],
+                    (self.shift[k][2] - self.vel[k][2]) * h + ramp[2],
                 ]
             } else {
                 [
-                    (self.shift[k][0] - ns * self.vel[k][0]) * h,
-                    (self.shift[k][1] - ns * self.vel[k][1]) * h,
-                    (self.shift[k][2] - ns * self.vel[k][2]) * h,
+                    (self.shift[k][0] - ns * self.vel[k][0]) * h + ramp[0],
+                    (self.shift[k][1] - ns * self.vel[k][1]) * h + ramp[1],
+                    (self.shift[k][2] - ns * self.vel[k][2]) * h + ramp[2],
                 ]
             };
             if dx != [0.0; 3] {

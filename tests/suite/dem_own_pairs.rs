@@ -202,6 +202,55 @@ fn a_sphere_dropped_on_the_deck_rebounds_with_the_restitution() {
     }
 }
 
+/// The tray with our own planes steps rapier in one substep (it has no particle
+/// contact left to solve) and adds the finer gravity ramp of the substeps it replaced:
+/// a sphere thrown across the tray flies as with rapier's contacts and substeps.
+#[test]
+fn a_thrown_sphere_flies_as_with_rapiers_substeps() {
+    let r = 7.5e-3;
+    let still = TrayConfig {
+        amplitude_m: 0.0,
+        ..TrayConfig::default()
+    };
+    let fly = |pairs: PairContacts| {
+        let mut config = own(1);
+        config.pair_contacts = pairs;
+        config.size_classes = vec![flipflow::dem::SizeClass {
+            radius_m: r,
+            fraction: 1.0,
+        }];
+        let mut t = Tray::new(&config, &still, 1).unwrap();
+        let b = t.bed.bodies[0];
+        t.world.bodies[b].set_translation(Vector::new(0.0, r + 0.02, 0.0), true);
+        t.world.bodies[b].set_linvel(Vector::new(0.1, 0.5, 0.05), true);
+        t.world.bodies[b].set_angvel(Vector::new(1.0, 2.0, 3.0), true);
+        // 40 ms of flight: up 10 mm and not yet back down to where it started.
+        t.run(200, 1);
+        let body = &t.world.bodies[b];
+        let (p, v) = (body.translation(), body.linvel());
+        (
+            t.world.integration_parameters.num_solver_iterations,
+            [p.x, p.y, p.z],
+            [v.x, v.y, v.z],
+        )
+    };
+    let (own_substeps, own_p, own_v) = fly(PairContacts::Own);
+    let (rapier_substeps, rapier_p, rapier_v) = fly(PairContacts::Rapier);
+    assert_eq!(own_substeps, 1);
+    assert_eq!(rapier_substeps, flipflow::dem::DEFAULT_SOLVER_SUBSTEPS);
+    // One substep without the ramp would be g dt^2 / 4 per step lower: 20 um here.
+    for a in 0..3 {
+        assert!(
+            (own_p[a] - rapier_p[a]).abs() < 1e-12,
+            "position {a}: own {own_p:?}, rapier {rapier_p:?} m"
+        );
+        assert!(
+            (own_v[a] - rapier_v[a]).abs() < 1e-12,
+            "velocity {a}: own {own_v:?}, rapier {rapier_v:?} m/s"
+        );
+    }
+}
+
 /// Two free spheres without gravity: `b` moves at `v` (m/s) towards `a` at rest, offset
 /// sideways by `offset_m`; returns the spheres' masses and final velocities.
 fn impact(
