@@ -284,6 +284,11 @@ pub struct OwnPairs {
     /// rapier steps the particles in one (the tray: rapier has no particle contact to
     /// solve, see [`OwnPairs::new`]); 1 where rapier keeps its own substeps.
     gravity_substeps: usize,
+    /// The velocity each particle was given on top of its own for rapier's coming step,
+    /// m/s, so that rapier's integration moves it by the push-out shift and the gravity
+    /// ramp too (the tray, see [`OwnPairs::after_step`]); empty where the shift is set
+    /// as a translation (the panel deck).
+    carry: Vec<[f64; 3]>,
     /// The dynamic bodies the particles lean on this step (kept supports only).
     support_bodies: Vec<SupportBody>,
     /// Each support body's velocity (linear, angular) as the last write-back left it.
@@ -390,8 +395,9 @@ impl OwnPairs {
         // With the planes rapier has nothing left to solve for the particles, but its
         // substeps still integrate every body, twice per step at the default: rapier
         // steps them once and the write-back adds what the substeps' finer gravity ramp
-        // would have moved them by (0.79x the CPU per particle-step at 12 800, 0.9x at
-        // 800; docs/dem.md). A world with other dynamic bodies keeps its substeps.
+        // would have moved them by (0.93-0.97x the CPU per particle-step at 12 800,
+        // docs/dem.md "Fewer passes"). A world with other dynamic bodies keeps its
+        // substeps.
         // Nor has its continuous collision detection anything to sweep (the particles
         // have no collider), but it measures every dynamic body's motion after the solve
         // unless it is off.
@@ -450,6 +456,11 @@ impl OwnPairs {
             rapier_supports: false,
             rapier_rules: supports.is_some(),
             gravity_substeps,
+            carry: if supports.is_some() {
+                vec![[0.0; 3]; n]
+            } else {
+                Vec::new()
+            },
             support_bodies: Vec::new(),
             support_memory: Vec::new(),
             retired: vec![false; n],
@@ -686,7 +697,7 @@ impl OwnPairs {
                 self.vel[k][2] - g[2] * dt - self.vel0[k][2],
             ];
             let b = &mut world.bodies[self.bodies[k]];
-            if dv == [0.0; 3] && self.ang[k] == self.ang0[k] {
+            if dv == [0.0; 3] && self.ang[k] == self.ang0[k] && self.carry.is_empty() {
                 if ramp != [0.0; 3] {
                     let p = b.translation();
                     let p = [p.x + ramp[0], p.y + ramp[1], p.z + ramp[2]];
@@ -708,12 +719,48 @@ impl OwnPairs {
                     (self.shift[k][2] - ns * self.vel[k][2]) * h + ramp[2],
                 ]
             };
+            if !self.carry.is_empty() {
+                let c = [dx[0] / dt, dx[1] / dt, dx[2] / dt];
+                self.carry[k] = c;
+                let v = [
+                    v[0] + dv[0] + c[0],
+                    v[1] + dv[1] + c[1],
+                    v[2] + dv[2] + c[2],
+                ];
+                b.set_linvel(Vector::new(v[0], v[1], v[2]), true);
+                b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
+                continue;
+            }
             if dx != [0.0; 3] {
                 let p = b.translation();
                 b.set_translation(Vector::new(p.x + dx[0], p.y + dx[1], p.z + dx[2]), true);
             }
             b.set_linvel(Vector::new(v[0] + dv[0], v[1] + dv[1], v[2] + dv[2]), true);
             b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
+        }
+    }
+
+    /// Right after rapier's step: take off the velocity that carried the push-out shift
+    /// and the gravity ramp through rapier's integration (the tray), and give `each`
+    /// particle's index and centre (m). Setting the shift as a translation instead
+    /// made rapier update the body's world mass properties twice more per step and
+    /// mark its pose changed: 0.91-0.95x the CPU per particle-step at 800 and 3 200
+    /// (docs/dem.md, "Fewer passes").
+    pub fn after_step(&mut self, world: &mut PhysicsWorld, mut each: impl FnMut(usize, [f64; 3])) {
+        for (k, &h) in self.bodies.iter().enumerate() {
+            if self.retired[k] {
+                continue;
+            }
+            let b = &mut world.bodies[h];
+            if let Some(c) = self.carry.get_mut(k)
+                && *c != [0.0; 3]
+            {
+                let v = b.linvel();
+                b.set_linvel(Vector::new(v.x - c[0], v.y - c[1], v.z - c[2]), true);
+                *c = [0.0; 3];
+            }
+            let p = b.translation();
+            each(k, [p.x, p.y, p.z]);
         }
     }
 

@@ -249,7 +249,7 @@ pub struct Tray {
     step: u64,
     /// The watchdog's finding, if it stopped the tray.
     divergence: Option<Divergence>,
-    /// The particles' centres after the last step, m (reused buffer).
+    /// The particles' centres after the last step, m.
     positions: Vec<[f64; 3]>,
 }
 
@@ -354,6 +354,20 @@ impl Tray {
             own.apply(&mut self.world, Some(deck));
         }
         super::step_world(&mut self.world, self.hooks.as_ref());
+        // The particles' centres after the step, with our own pairs read as they take
+        // back what carried their push-out through rapier's integration.
+        self.positions.clear();
+        self.positions.resize(self.bed.len(), [0.0; 3]);
+        if let Some(own) = &mut self.own_pairs {
+            let positions = &mut self.positions;
+            own.after_step(&mut self.world, |k, p| positions[k] = p);
+        } else {
+            let bodies = &self.world.bodies;
+            for (p, h) in self.positions.iter_mut().zip(&self.bed.bodies) {
+                let t = bodies[*h].translation();
+                *p = [t.x, t.y, t.z];
+            }
+        }
     }
 
     /// The divergence watchdog's finding, once a step produced a particle position
@@ -373,13 +387,8 @@ impl Tray {
         self.step_rapier(self.deck_y_m(self.time_s()), y);
         self.step += 1;
         let bottom = y - self.config.thickness_m;
-        // One pass through rapier's bodies for the screening counter and the watchdog.
-        let bodies = &self.world.bodies;
-        self.positions.clear();
-        self.positions.extend(self.bed.bodies.iter().map(|h| {
-            let p = bodies[*h].translation();
-            [p.x, p.y, p.z]
-        }));
+        // The step's one pass through rapier's bodies gave the screening counter's and
+        // the watchdog's positions.
         for (i, &p) in self.positions.iter().enumerate() {
             self.screening.observe(i, p, bottom);
         }
