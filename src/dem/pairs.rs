@@ -79,7 +79,10 @@ pub const PAIR_ITERATIONS: usize = 4;
 
 /// Skin of the pair list, in smallest radii: the list holds the pairs whose gap was
 /// below it at its last rebuild, and is rebuilt when two particles may have closed it.
-pub const PAIR_SKIN_RADII: f64 = 0.5;
+/// Any skin gives the same contacts, to the last bit. At 0.5 the vibrated tray rebuilt
+/// its list every ~4 steps; 1.5 took 0.94-0.98x the CPU per particle-step at 800 and
+/// 0.86-0.94x at 12 800 (docs/dem.md, "Fewer passes").
+pub const PAIR_SKIN_RADII: f64 = 1.5;
 
 /// Collision groups of a particle collider whose particle–particle pairs are solved by
 /// [`OwnPairs`]: member of group 2, colliding with every group but 2 (the panel chain's
