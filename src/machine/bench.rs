@@ -258,8 +258,8 @@ pub fn own_pairs_figures(counts: &[usize]) -> anyhow::Result<Vec<Figure>> {
             own_cpu / rapier_cpu,
             "×",
             format!(
-                "≈ the tray's own / rapier's factor (0.72–0.77 at 800, 0.46–0.49 at 3 200); \
-                 alternating periods, {rounds} of each"
+                "≈ the tray's own / rapier's factor (about 0.25 since its own walls, \
+                 docs/dem.md); alternating periods, {rounds} of each"
             ),
         ));
     }
