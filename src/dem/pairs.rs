@@ -392,7 +392,10 @@ impl OwnPairs {
     /// with friction in the relaxation only; the particles' colliders are then taken
     /// out of `world` (their mass properties set on the bodies instead), so rapier
     /// neither makes their contacts nor keeps them in its broad phase, and
-    /// `bed.colliders` no longer name colliders of `world`.
+    /// `bed.colliders` no longer name colliders of `world`. With `supports` rapier then
+    /// steps the particles in one substep without CCD, and each rapier step must be
+    /// followed by [`OwnPairs::after_step`], which takes back the velocity that carried
+    /// the push-out through rapier's integration.
     pub fn new(world: &mut PhysicsWorld, bed: &ParticleBed, supports: Option<Supports>) -> Self {
         let n = bed.len();
         // With the planes rapier has nothing left to solve for the particles, but its
