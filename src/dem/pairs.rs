@@ -393,9 +393,10 @@ impl OwnPairs {
     /// out of `world` (their mass properties set on the bodies instead), so rapier
     /// neither makes their contacts nor keeps them in its broad phase, and
     /// `bed.colliders` no longer name colliders of `world`. With `supports` rapier then
-    /// steps the particles in one substep without CCD, and each rapier step must be
+    /// steps the particles in one substep without CCD, and each rapier step should be
     /// followed by [`OwnPairs::after_step`], which takes back the velocity that carried
-    /// the push-out through rapier's integration.
+    /// the push-out through rapier's integration (without it the bodies' velocities
+    /// carry it until the next [`apply`](Self::apply), which takes it back then).
     pub fn new(world: &mut PhysicsWorld, bed: &ParticleBed, supports: Option<Supports>) -> Self {
         let n = bed.len();
         // With the planes rapier has nothing left to solve for the particles, but its
@@ -554,7 +555,15 @@ impl OwnPairs {
                 continue;
             }
             let b = &world.bodies[self.bodies[k]];
-            let (p, v, w) = (b.translation(), b.linvel(), b.angvel());
+            let (p, mut v, w) = (b.translation(), b.linvel(), b.angvel());
+            // A carry not taken back (no `after_step` since the last step) is still in
+            // the body's velocity.
+            if let Some(c) = self.carry.get_mut(k)
+                && *c != [0.0; 3]
+            {
+                v -= Vector::new(c[0], c[1], c[2]);
+                *c = [0.0; 3];
+            }
             self.pos[k] = [p.x, p.y, p.z];
             self.vel0[k] = [v.x, v.y, v.z];
             self.ang0[k] = [w.x, w.y, w.z];

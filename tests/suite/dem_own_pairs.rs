@@ -236,6 +236,35 @@ fn a_thrown_sphere_flies_as_with_rapiers_substeps() {
     };
     let (own_substeps, own_p, own_v) = fly(PairContacts::Own);
     let (rapier_substeps, rapier_p, rapier_v) = fly(PairContacts::Rapier);
+    // Stepped by hand without `after_step`: each `apply` takes back the velocity that
+    // carried the last step's push-out and gravity ramp, so the flight is the same.
+    let mut config = own(1);
+    config.size_classes = vec![flipflow::dem::SizeClass {
+        radius_m: r,
+        fraction: 1.0,
+    }];
+    let mut t = Tray::new(&config, &still, 1).unwrap();
+    let b = t.bed.bodies[0];
+    t.world.bodies[b].set_translation(Vector::new(0.0, r + 0.02, 0.0), true);
+    t.world.bodies[b].set_linvel(Vector::new(0.1, 0.5, 0.05), true);
+    t.world.bodies[b].set_angvel(Vector::new(1.0, 2.0, 3.0), true);
+    let own_pairs = t.own_pairs.as_mut().unwrap();
+    let deck = flipflow::dem::DeckMotion {
+        top_y_m: 0.0,
+        speed_m_s: 0.0,
+    };
+    for _ in 0..200 {
+        own_pairs.apply(&mut t.world, Some(deck));
+        t.world.step();
+    }
+    let p = t.world.bodies[b].translation();
+    let by_hand = [p.x, p.y, p.z];
+    for a in 0..3 {
+        assert!(
+            (by_hand[a] - rapier_p[a]).abs() < 1e-12,
+            "position {a} without after_step: {by_hand:?}, rapier {rapier_p:?} m"
+        );
+    }
     assert_eq!(own_substeps, 1);
     assert_eq!(rapier_substeps, flipflow::dem::DEFAULT_SOLVER_SUBSTEPS);
     // One substep without the ramp would be g dt^2 / 4 per step lower: 20 um here.
