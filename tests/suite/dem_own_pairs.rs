@@ -202,31 +202,38 @@ fn a_sphere_dropped_on_the_deck_rebounds_with_the_restitution() {
     }
 }
 
-/// The tray with our own planes steps rapier in one substep (it has no particle
-/// contact left to solve) and adds the finer gravity ramp of the substeps it replaced:
-/// a sphere thrown across the tray flies as with rapier's contacts and substeps.
-#[test]
-fn a_thrown_sphere_flies_as_with_rapiers_substeps() {
+/// A still tray (solved by `pairs`) holding one sphere of radius 7.5 mm thrown from
+/// 20 mm above the deck, up and across, spinning.
+fn thrown_sphere(pairs: PairContacts) -> Tray {
     let r = 7.5e-3;
     let still = TrayConfig {
         amplitude_m: 0.0,
         ..TrayConfig::default()
     };
+    let mut config = own(1);
+    config.pair_contacts = pairs;
+    config.size_classes = vec![flipflow::dem::SizeClass {
+        radius_m: r,
+        fraction: 1.0,
+    }];
+    let mut t = Tray::new(&config, &still, 1).unwrap();
+    let b = t.bed.bodies[0];
+    t.world.bodies[b].set_translation(Vector::new(0.0, r + 0.02, 0.0), true);
+    t.world.bodies[b].set_linvel(Vector::new(0.1, 0.5, 0.05), true);
+    t.world.bodies[b].set_angvel(Vector::new(1.0, 2.0, 3.0), true);
+    t
+}
+
+/// The tray with our own planes steps rapier in one substep (it has no particle
+/// contact left to solve) and adds the finer gravity ramp of the substeps it replaced:
+/// a sphere thrown across the tray flies as with rapier's contacts and substeps.
+#[test]
+fn a_thrown_sphere_flies_as_with_rapiers_substeps() {
     let fly = |pairs: PairContacts| {
-        let mut config = own(1);
-        config.pair_contacts = pairs;
-        config.size_classes = vec![flipflow::dem::SizeClass {
-            radius_m: r,
-            fraction: 1.0,
-        }];
-        let mut t = Tray::new(&config, &still, 1).unwrap();
-        let b = t.bed.bodies[0];
-        t.world.bodies[b].set_translation(Vector::new(0.0, r + 0.02, 0.0), true);
-        t.world.bodies[b].set_linvel(Vector::new(0.1, 0.5, 0.05), true);
-        t.world.bodies[b].set_angvel(Vector::new(1.0, 2.0, 3.0), true);
+        let mut t = thrown_sphere(pairs);
         // 40 ms of flight: up 10 mm and not yet back down to where it started.
         t.run(200, 1);
-        let body = &t.world.bodies[b];
+        let body = &t.world.bodies[t.bed.bodies[0]];
         let (p, v) = (body.translation(), body.linvel());
         (
             t.world.integration_parameters.num_solver_iterations,
@@ -238,16 +245,8 @@ fn a_thrown_sphere_flies_as_with_rapiers_substeps() {
     let (rapier_substeps, rapier_p, rapier_v) = fly(PairContacts::Rapier);
     // Stepped by hand without `after_step`: each `apply` takes back the velocity that
     // carried the last step's push-out and gravity ramp, so the flight is the same.
-    let mut config = own(1);
-    config.size_classes = vec![flipflow::dem::SizeClass {
-        radius_m: r,
-        fraction: 1.0,
-    }];
-    let mut t = Tray::new(&config, &still, 1).unwrap();
+    let mut t = thrown_sphere(PairContacts::Own);
     let b = t.bed.bodies[0];
-    t.world.bodies[b].set_translation(Vector::new(0.0, r + 0.02, 0.0), true);
-    t.world.bodies[b].set_linvel(Vector::new(0.1, 0.5, 0.05), true);
-    t.world.bodies[b].set_angvel(Vector::new(1.0, 2.0, 3.0), true);
     let own_pairs = t.own_pairs.as_mut().unwrap();
     let deck = flipflow::dem::DeckMotion {
         top_y_m: 0.0,
