@@ -73,13 +73,18 @@ impl ParticleBed {
 
     /// Current centre of each particle, m.
     pub fn centers_m(&self, world: &PhysicsWorld) -> Vec<[f64; 3]> {
-        self.bodies
-            .iter()
-            .map(|&h| {
-                let p = world.bodies[h].translation();
-                [p.x, p.y, p.z]
-            })
-            .collect()
+        let mut out = Vec::with_capacity(self.len());
+        self.centers_into(world, &mut out);
+        out
+    }
+
+    /// [`centers_m`](Self::centers_m) into `out` (cleared first), reusing its storage.
+    pub fn centers_into(&self, world: &PhysicsWorld, out: &mut Vec<[f64; 3]>) {
+        out.clear();
+        out.extend(self.bodies.iter().map(|&h| {
+            let p = world.bodies[h].translation();
+            [p.x, p.y, p.z]
+        }));
     }
 
     /// Current linear velocity of each particle, m/s.

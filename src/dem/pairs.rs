@@ -36,7 +36,11 @@
 //!    and wall contacts, with friction solved in the unbiased relaxation only, as
 //!    rapier's solver does (`friction_in_bias_pass: false`);
 //! 5. writes the velocity change back into the rapier bodies, which rapier then steps
-//!    with gravity (and, on the panel deck, its own contacts as the backstop).
+//!    with gravity: on the panel deck with its own contacts as the backstop, the
+//!    push-out set as a translation; in the tray, where rapier has nothing left to
+//!    solve, in one substep without CCD, the push-out (and the finer gravity ramp of
+//!    the substeps rapier no longer takes) carried through rapier's integration as
+//!    extra velocity, which [`OwnPairs::after_step`] takes back after the step.
 //!
 //! On the panel deck (the loaded machine, the identification rig) the supports are
 //! rapier's own contacts of the particles ([`OwnPairs::on_rapier_contacts`]): the panel
@@ -59,8 +63,9 @@
 //! substep, and a pair counts as new when it bore no impulse in any substep of the last
 //! step. The push-out shift is then the substeps' biased displacement (gravity's ramp
 //! taken out, rapier integrates gravity itself) less what the final velocity moves the
-//! particle by over the step. The defaults (one substep of four iterations) are the
-//! solver as first built; settling always uses them ([`OwnPairs::set_settling`]).
+//! particle by over the step. One substep of four iterations
+//! ([`OwnPairSettings::SINGLE`]) is the solver as first built; settling always uses it
+//! ([`OwnPairs::set_settling`]).
 //!
 //! Spheres need no manifold: one contact point on the line of centres, whose normal
 //! impulse exerts no torque and whose tangential effective mass is isotropic
@@ -80,8 +85,8 @@ pub const PAIR_ITERATIONS: usize = 4;
 /// Skin of the pair list, in smallest radii: the list holds the pairs whose gap was
 /// below it at its last rebuild, and is rebuilt when two particles may have closed it.
 /// Any skin gives the same contacts, to the last bit. At 0.5 the vibrated tray rebuilt
-/// its list every ~4 steps; 1.5 took 0.94-0.98x the CPU per particle-step at 800 and
-/// 0.86-0.94x at 12 800 (docs/dem.md, "Fewer passes").
+/// its list every ~4 steps; 1.5 took 0.94-0.96x the CPU per particle-step at 800 and
+/// 0.86-0.89x at 12 800 (docs/dem.md, "Fewer passes").
 pub const PAIR_SKIN_RADII: f64 = 1.5;
 
 /// Collision groups of a particle collider whose particle–particle pairs are solved by
@@ -283,7 +288,7 @@ pub struct OwnPairs {
     /// both passes and the prediction distance plus what the fastest two particles
     /// close in a step.
     rapier_rules: bool,
-    /// The solver substeps whose integration of gravity the write-back reproduces while
+    /// The solver substeps whose integration of gravity the carry reproduces while
     /// rapier steps the particles in one (the tray: rapier has no particle contact to
     /// solve, see [`OwnPairs::new`]); 1 where rapier keeps its own substeps.
     gravity_substeps: usize,
@@ -698,10 +703,18 @@ impl OwnPairs {
             b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
         }
         let ns = substeps as f64;
-        // Rapier's S substeps move a body by v dt + g dt² (S + 1) / (2 S) (each adds
-        // g h, then moves by the velocity for h); its one substep by v dt + g dt².
-        let s_g = self.gravity_substeps as f64;
-        let ramp = [0, 1, 2].map(|a| -g[a] * dt * dt * (s_g - 1.0) / (2.0 * s_g));
+        // The tray carries the push-out through rapier's integration (see `carry`),
+        // and rapier steps its particles in one substep where its S substeps would
+        // have moved a body by v dt + g dt² (S + 1) / (2 S) (each adds g h, then moves
+        // by the velocity for h), one by v dt + g dt²: the carry makes up the
+        // difference. Elsewhere rapier keeps its substeps and there is none.
+        let carrying = !self.carry.is_empty();
+        let ramp = if carrying {
+            let s_g = self.gravity_substeps as f64;
+            [0, 1, 2].map(|a| -g[a] * dt * dt * (s_g - 1.0) / (2.0 * s_g))
+        } else {
+            [0.0; 3]
+        };
         for k in 0..n {
             if self.retired[k] {
                 continue;
@@ -711,15 +724,11 @@ impl OwnPairs {
                 self.vel[k][1] - g[1] * dt - self.vel0[k][1],
                 self.vel[k][2] - g[2] * dt - self.vel0[k][2],
             ];
-            let b = &mut world.bodies[self.bodies[k]];
-            if dv == [0.0; 3] && self.ang[k] == self.ang0[k] && self.carry.is_empty() {
-                if ramp != [0.0; 3] {
-                    let p = b.translation();
-                    let p = [p.x + ramp[0], p.y + ramp[1], p.z + ramp[2]];
-                    b.set_translation(Vector::new(p[0], p[1], p[2]), true);
-                }
+            // A particle no contact touched is left to rapier, unless it carries.
+            if !carrying && dv == [0.0; 3] && self.ang[k] == self.ang0[k] {
                 continue;
             }
+            let b = &mut world.bodies[self.bodies[k]];
             let (v, w) = (self.vel0[k], self.ang[k]);
             let dx = if substeps == 1 {
                 [
@@ -734,7 +743,7 @@ impl OwnPairs {
                     (self.shift[k][2] - ns * self.vel[k][2]) * h + ramp[2],
                 ]
             };
-            if !self.carry.is_empty() {
+            if carrying {
                 let c = [dx[0] / dt, dx[1] / dt, dx[2] / dt];
                 self.carry[k] = c;
                 let v = [
@@ -759,7 +768,7 @@ impl OwnPairs {
     /// and the gravity ramp through rapier's integration (the tray), and give `each`
     /// particle's index and centre (m). Setting the shift as a translation instead
     /// made rapier update the body's world mass properties twice more per step and
-    /// mark its pose changed: 0.91-0.95x the CPU per particle-step at 800 and 3 200
+    /// mark its pose changed: 0.91-0.96x the CPU per particle-step at 800 and 3 200
     /// (docs/dem.md, "Fewer passes").
     pub fn after_step(&mut self, world: &mut PhysicsWorld, mut each: impl FnMut(usize, [f64; 3])) {
         for (k, &h) in self.bodies.iter().enumerate() {

@@ -356,17 +356,13 @@ impl Tray {
         super::step_world(&mut self.world, self.hooks.as_ref());
         // The particles' centres after the step, with our own pairs read as they take
         // back what carried their push-out through rapier's integration.
-        self.positions.clear();
-        self.positions.resize(self.bed.len(), [0.0; 3]);
         if let Some(own) = &mut self.own_pairs {
+            self.positions.clear();
+            self.positions.resize(self.bed.len(), [0.0; 3]);
             let positions = &mut self.positions;
             own.after_step(&mut self.world, |k, p| positions[k] = p);
         } else {
-            let bodies = &self.world.bodies;
-            for (p, h) in self.positions.iter_mut().zip(&self.bed.bodies) {
-                let t = bodies[*h].translation();
-                *p = [t.x, t.y, t.z];
-            }
+            self.bed.centers_into(&self.world, &mut self.positions);
         }
     }
 

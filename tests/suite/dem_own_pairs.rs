@@ -231,7 +231,8 @@ fn thrown_sphere(pairs: PairContacts) -> Tray {
 fn a_thrown_sphere_flies_as_with_rapiers_substeps() {
     let fly = |pairs: PairContacts| {
         let mut t = thrown_sphere(pairs);
-        // 40 ms of flight: up 10 mm and not yet back down to where it started.
+        // 40 ms of flight: 12 mm up, before the apex (12.7 mm at 51 ms), touching
+        // nothing.
         t.run(200, 1);
         let body = &t.world.bodies[t.bed.bodies[0]];
         let (p, v) = (body.translation(), body.linvel());
