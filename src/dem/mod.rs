@@ -32,6 +32,7 @@
 mod aperture;
 mod bed;
 pub mod bench;
+mod box_support;
 mod error;
 mod material;
 mod observables;

@@ -16,9 +16,10 @@
 //!    ([`PAIR_SKIN_RADII`] smallest radii) at its last rebuild, sorted by `(i, j)`,
 //!    `i < j`, with its impulses; rebuilt by a counting sort of the particles into a
 //!    uniform grid (cell: two largest radii plus the skin) once two particles may
-//!    have closed the skin since; a pair takes part in a step when its gap is below
-//!    rapier's prediction distance (in the tray, as rapier's narrow phase) or below
-//!    it plus what the fastest two particles close in one step (on the panel deck);
+//!    have closed the skin since (at most the two largest displacements and step
+//!    travels together); a pair takes part in a step when its gap is below rapier's
+//!    prediction distance (in the tray, as rapier's narrow phase) or below it plus
+//!    what its two particles may travel in the step (on the panel deck);
 //! 3. warm-starts each such pair with its normal and (world-space, projected on the new
 //!    tangent plane) tangential impulses of the previous step; a pair out of reach
 //!    forgets them;
@@ -34,18 +35,20 @@
 //!    the same restitution, and their impulses stay in the particles: in the tray the
 //!    deck and walls as planes ([`Supports`]), which are then the particles' only deck
 //!    and wall contacts, with friction solved in the unbiased relaxation only, as
-//!    rapier's solver does (`friction_in_bias_pass: false`);
+//!    rapier's solver does (`friction_in_bias_pass: false`); on the panel deck its
+//!    segments, baffles and end walls as cuboids ([`BoxSupports`]);
 //! 5. writes the velocity change back into the rapier bodies, which rapier then steps
-//!    with gravity: on the panel deck with its own contacts as the backstop, the
-//!    push-out set as a translation; in the tray, where rapier has nothing left to
+//!    with gravity: on the panel deck in the substeps its joints need, the push-out
+//!    set as a translation; in the tray, where rapier has nothing left to
 //!    solve, in one substep without CCD, the push-out (and the finer gravity ramp of
 //!    the substeps rapier no longer takes) carried through rapier's integration as
 //!    extra velocity, which [`OwnPairs::after_step`] takes back after the step.
 //!
-//! On the panel deck (the loaded machine, the identification rig) the supports are
-//! rapier's own contacts of the particles ([`OwnPairs::on_rapier_contacts`]): the panel
-//! segments take the reactions as free bodies whose velocities are predicted with what
-//! their joints did over the last step, and rapier's contacts remain as the backstop.
+//! On the panel deck (the loaded machine, the identification rig) the supports are the
+//! world's other colliders, cuboids and compounds of cuboids at their present poses
+//! ([`OwnPairs::on_panel_deck`]), and the particles' colliders leave rapier's world as
+//! in the tray: the panel segments take the reactions as free bodies whose velocities
+//! are predicted with what their joints did over the last step.
 //!
 //! Supports whose impulses were taken off again before the write-back (the tray's
 //! first version) let a heavy sphere landing on a light one that rests on the deck be
@@ -73,11 +76,12 @@
 //! order: the same input gives bit-identical output.
 
 use rapier3d_f64::prelude::{
-    ColliderHandle, Group, InteractionGroups, InteractionTestMode, MassProperties, PhysicsWorld,
-    RigidBodyHandle, Vector,
+    Group, InteractionGroups, InteractionTestMode, MassProperties, PhysicsWorld, RigidBodyHandle,
+    Vector,
 };
 
-use super::{MaterialTag, OwnPairSettings, ParticleBed};
+use super::box_support::{BoxContact, BoxSupports};
+use super::{DemError, MaterialTag, OwnPairSettings, ParticleBed};
 
 /// Velocity iterations of the pair solve per step.
 pub const PAIR_ITERATIONS: usize = 4;
@@ -96,8 +100,8 @@ pub fn particle_groups() -> InteractionGroups {
     InteractionGroups::new(Group::GROUP_2, !Group::GROUP_2, InteractionTestMode::And)
 }
 
-/// The `side` of a [`WallContact`] taken from one of rapier's contact manifolds.
-const RAPIER_CONTACT: u8 = u8::MAX;
+/// The `side` of a [`WallContact`] with one of the cuboids of a [`BoxSupports`].
+const BOX_CONTACT: u8 = u8::MAX;
 
 /// Unbiased relaxation iterations after the biased ones.
 pub const PAIR_RELAXATIONS: usize = 1;
@@ -163,13 +167,13 @@ pub struct DeckMotion {
 #[derive(Debug, Clone, Copy)]
 struct WallContact {
     k: u32,
-    /// 0: deck, 1/2: baffles at −z/+z, 3/4: end walls at −x/+x; [`RAPIER_CONTACT`]: a
-    /// point of one of rapier's manifolds.
+    /// 0: deck, 1/2: baffles at −z/+z, 3/4: end walls at −x/+x; [`BOX_CONTACT`]: a
+    /// cuboid of a support collider.
     side: u8,
-    /// Order of a rapier contact among the particle's (collider index, manifold,
-    /// point), the key of its warm start; 0 for a plane.
+    /// A cuboid's (support collider, piece) as one number, the key of its warm start;
+    /// 0 for a plane.
     key: u64,
-    /// A point of the support's surface at the step's start (a rapier contact), m.
+    /// The support's closest point at the step's start (a cuboid), m.
     q: [f64; 3],
     /// Unit normal out of the plane, into the particle.
     n: [f64; 3],
@@ -266,7 +270,11 @@ pub struct OwnPairs {
     scratch: Vec<u32>,
     /// Positions at the last rebuild of the pair list.
     anchor: Vec<[f64; 3]>,
+    /// How far each particle may travel in the coming step, m.
+    travel: Vec<f64>,
     built: bool,
+    /// The skin the list was last built with, m.
+    built_skin: f64,
     skin: f64,
     /// Listed pairs, sorted by `(i, j)`, with their impulses.
     pairs: Vec<Pair>,
@@ -277,16 +285,17 @@ pub struct OwnPairs {
     restitution: f64,
     max_radius: f64,
     supports: Option<Supports>,
-    /// The particles' colliders, and whether the supports are rapier's own contacts of
-    /// the particles ([`OwnPairs::on_rapier_contacts`]) instead of planes.
-    colliders: Vec<ColliderHandle>,
-    rapier_supports: bool,
+    /// The panel deck's supports, solved as cuboids ([`OwnPairs::on_panel_deck`]),
+    /// instead of the tray's planes.
+    boxes: Option<BoxSupports>,
+    /// The cuboids near one particle (scratch).
+    near: Vec<BoxContact>,
     /// Whether every contact follows rapier's rules (the tray, whose planes are the
     /// particles' only contacts): friction in the unbiased relaxation only (rapier's
     /// `friction_in_bias_pass: false`) and a contact taking part within rapier's
     /// prediction distance. Otherwise (the panel deck, as it was measured) friction in
-    /// both passes and the prediction distance plus what the fastest two particles
-    /// close in a step.
+    /// both passes and the prediction distance plus what the contact's two bodies may
+    /// travel in the step.
     rapier_rules: bool,
     /// The solver substeps whose integration of gravity the carry reproduces while
     /// rapier steps the particles in one (the tray: rapier has no particle contact to
@@ -403,7 +412,17 @@ impl OwnPairs {
     /// the push-out through rapier's integration (without it the bodies' velocities
     /// carry it until the next [`apply`](Self::apply), which takes it back then).
     pub fn new(world: &mut PhysicsWorld, bed: &ParticleBed, supports: Option<Supports>) -> Self {
+        Self::build(world, bed, supports, None)
+    }
+
+    fn build(
+        world: &mut PhysicsWorld,
+        bed: &ParticleBed,
+        supports: Option<Supports>,
+        boxes: Option<BoxSupports>,
+    ) -> Self {
         let n = bed.len();
+        let take_out = supports.is_some() || boxes.is_some();
         // With the planes rapier has nothing left to solve for the particles, but its
         // substeps still integrate every body, twice per step at the default: rapier
         // steps them once and the write-back adds what the substeps' finer gravity ramp
@@ -425,7 +444,7 @@ impl OwnPairs {
         let mut inv_inertia = Vec::with_capacity(n);
         for (k, (&b, &c)) in bed.bodies.iter().zip(&bed.colliders).enumerate() {
             let r = bed.spawned[k].radius_m;
-            if supports.is_some() {
+            if take_out {
                 let props = MassProperties::from_ball(world.colliders[c].density(), r);
                 world.bodies[b].set_additional_mass_properties(props, true);
                 world.remove_collider(c);
@@ -455,7 +474,9 @@ impl OwnPairs {
             in_cell: vec![0; n],
             scratch: Vec::new(),
             anchor: vec![[0.0; 3]; n],
+            travel: vec![0.0; n],
             built: false,
+            built_skin: 0.0,
             skin: PAIR_SKIN_RADII * radius.iter().copied().fold(f64::INFINITY, f64::min),
             pairs: Vec::new(),
             previous: Vec::new(),
@@ -464,8 +485,8 @@ impl OwnPairs {
             friction: t.friction_of(p, p),
             restitution: t.restitution_of(p, p),
             supports,
-            colliders: bed.colliders.clone(),
-            rapier_supports: false,
+            boxes,
+            near: Vec::new(),
             rapier_rules: supports.is_some(),
             gravity_substeps,
             carry: if supports.is_some() {
@@ -484,25 +505,26 @@ impl OwnPairs {
         }
     }
 
-    /// The pair solver of `bed` in a world of any shape (the machine's panel deck):
-    /// the particles lean, during the pair solve, on rapier's own contacts of the
-    /// particles with everything else (panel segments, baffles, walls). Those come from
-    /// the manifolds of rapier's last narrow phase: each point's surface point and
-    /// normal on the other collider, carried to the colliders' present poses, and the
-    /// gap re-computed from the particle's present centre. The supports' impulses stay
-    /// in the particles, with Coulomb friction and restitution like the pairs: taken
-    /// off again before the write-back, rapier's segment contacts and joints would
-    /// push the bottom particles into those above after the pair solve (0.2–0.9 mm of
-    /// overlap against rapier's pairs' 5–70 µm in a bed of 300 landing on the running
-    /// panel). A dynamic support (a panel segment) is a free body in the solve that
-    /// takes the reactions, its velocity predicted with the change its joints and
-    /// gravity gave it over the last step; rapier's contacts stay as the backstop and
-    /// find the particles at rest on their supports. A contact that appears within the
-    /// coming step supports from the next one.
-    pub fn on_rapier_contacts(world: &mut PhysicsWorld, bed: &ParticleBed) -> Self {
-        let mut own = Self::new(world, bed, None);
-        own.rapier_supports = true;
-        own
+    /// The pair solver of `bed` on the panel deck (the loaded machine, the
+    /// identification rig): the particles lean on every other collider of `world` their
+    /// colliders would touch — the panel segments' apertured plates, the baffles and the
+    /// end walls, cuboids and compounds of cuboids ([`BoxSupports`]) — solved in the
+    /// same sweeps as the pairs, at the colliders' present poses. The particles'
+    /// colliders then leave `world` (their mass set on the bodies), so rapier makes no
+    /// particle contact at all; `bed.colliders` no longer name colliders of `world`.
+    /// The supports' impulses stay in the particles, with Coulomb friction and
+    /// restitution like the pairs. A dynamic support (a panel segment) is a free body
+    /// in the solve that takes the reactions, its velocity predicted with the change
+    /// its joints and gravity gave it over the last step; rapier keeps its substeps for
+    /// the panel's joints. Fails on a support of another shape.
+    pub fn on_panel_deck(world: &mut PhysicsWorld, bed: &ParticleBed) -> Result<Self, DemError> {
+        let groups = bed
+            .colliders
+            .first()
+            .and_then(|c| world.colliders.get(*c))
+            .map_or_else(InteractionGroups::all, |c| c.collision_groups());
+        let boxes = BoxSupports::from_world(world, &bed.colliders, groups, &bed.table)?;
+        Ok(Self::build(world, bed, None, Some(boxes)))
     }
 
     /// Forget particle `k`, removed from the world (passed or lost): it takes part in
@@ -553,8 +575,10 @@ impl OwnPairs {
         let substeps = self.settings.substeps.max(1);
         let h = dt / substeps as f64;
         let g = [world.gravity.x, world.gravity.y, world.gravity.z];
-        let mut vmax: f64 = 0.0;
-        let mut moved: f64 = 0.0;
+        let g_len = dot(g, g).sqrt();
+        // The two largest of (displacement since the last rebuild + travel in the
+        // coming step), m.
+        let mut top = [0.0f64; 2];
         for k in 0..n {
             if self.retired[k] {
                 continue;
@@ -574,37 +598,54 @@ impl OwnPairs {
             self.ang0[k] = [w.x, w.y, w.z];
             self.vel[k] = [v.x + g[0] * h, v.y + g[1] * h, v.z + g[2] * h];
             self.ang[k] = self.ang0[k];
-            vmax = vmax.max(dot(self.vel[k], self.vel[k]));
+            // A bound of how far the particle goes in the step (gravity alone).
+            let travel = (dot(self.vel0[k], self.vel0[k]).sqrt() + g_len * dt) * dt;
+            self.travel[k] = travel;
             let d = [
                 self.pos[k][0] - self.anchor[k][0],
                 self.pos[k][1] - self.anchor[k][1],
                 self.pos[k][2] - self.anchor[k][2],
             ];
-            moved = moved.max(dot(d, d));
+            let m = dot(d, d).sqrt() + travel;
+            if m > top[0] {
+                top = [m, top[0]];
+            } else if m > top[1] {
+                top[1] = m;
+            }
         }
-        // The list holds every pair within the skin of the last rebuild, so it is
-        // rebuilt once two particles may have closed the rest of the skin since, less
-        // what the fastest two close in this step. A contact takes part in the step
-        // within rapier's prediction distance, as rapier's narrow phase gives it (a
-        // faster pair is met a step later, overlapping by what it closed beyond it),
-        // or, on the panel deck, within that plus the fastest two's closing (the
-        // tray's bed came out a little livelier than with rapier's pairs with it,
-        // docs/dem.md).
-        let closing = 2.0 * vmax.sqrt() * dt;
-        let list_reach = ip.prediction_distance() + closing;
-        if !self.built || 2.0 * moved.sqrt() + list_reach > self.skin {
-            self.rebuild((self.skin).max(2.0 * list_reach));
+        // A contact takes part in the step within rapier's prediction distance, as
+        // rapier's narrow phase gives it (a faster pair is met a step later,
+        // overlapping by what it closed beyond it), or, on the panel deck, within that
+        // plus what its two bodies can travel in the step (the tray's bed came out a
+        // little livelier than with rapier's pairs with it, docs/dem.md). The list
+        // holds every pair within the skin of its last rebuild, so it is rebuilt once
+        // a pair may have closed the skin since, less what it may close in this step:
+        // at most the two largest displacements and travels together. (The fastest
+        // particle's travel for every pair, as first built, made every pair of the
+        // loaded machine's bed take part and its list rebuilt every step once the
+        // panel threw one sphere at 9 m/s, docs/dem.md "The panel deck's supports".)
+        let pd = ip.prediction_distance();
+        if !self.built || pd + top[0] + top[1] > self.built_skin {
+            let mut e = [0.0f64; 2];
+            for (k, &t) in self.travel.iter().enumerate() {
+                if self.retired[k] {
+                    continue;
+                }
+                if t > e[0] {
+                    e = [t, e[0]];
+                } else if t > e[1] {
+                    e[1] = t;
+                }
+            }
+            self.built_skin = self.skin.max(2.0 * (pd + e[0] + e[1]));
+            self.rebuild(self.built_skin);
         }
-        let reach = if self.rapier_rules {
-            ip.prediction_distance()
+        let per_pair = !self.rapier_rules;
+        self.prepare(pd, per_pair, dt);
+        if self.boxes.is_some() {
+            self.prepare_boxes(world, pd, dt);
         } else {
-            list_reach
-        };
-        self.prepare(reach, dt);
-        if self.rapier_supports {
-            self.prepare_contacts(world, reach, dt);
-        } else {
-            self.prepare_walls(reach, dt, deck);
+            self.prepare_walls(pd, dt, deck);
         }
         let biased = Softness {
             h,
@@ -805,7 +846,7 @@ impl OwnPairs {
             let pr = &mut self.pairs[c];
             pr.gap = dot(d, pr.n) - self.radius[i] - self.radius[j];
         }
-        if self.rapier_supports {
+        if self.boxes.is_some() {
             for c in 0..self.walls.len() {
                 let w = self.walls[c];
                 let k = w.k as usize;
@@ -997,10 +1038,11 @@ impl OwnPairs {
         self.scratch = found;
     }
 
-    /// This step's geometry of every listed pair; the pairs within `reach` become the
-    /// active ones, warm-started with last step's impulses (the tangential one
-    /// projected onto the new tangent plane); the others forget theirs.
-    fn prepare(&mut self, reach: f64, h: f64) {
+    /// This step's geometry of every listed pair; the pairs within `reach` (plus, with
+    /// `per_pair`, what the two particles may travel in the step) become the active
+    /// ones, warm-started with last step's impulses (the tangential one projected onto
+    /// the new tangent plane); the others forget theirs.
+    fn prepare(&mut self, reach: f64, per_pair: bool, h: f64) {
         let bounce_reach = self.bounce_reach(h);
         let substeps = self.settings.substeps.max(1);
         self.active.clear();
@@ -1013,6 +1055,11 @@ impl OwnPairs {
             ];
             let dist = dot(d, d).sqrt();
             let gap = dist - self.radius[i] - self.radius[j];
+            let reach = if per_pair {
+                reach + self.travel[i] + self.travel[j]
+            } else {
+                reach
+            };
             let pr = &mut self.pairs[c];
             if gap >= reach || dist <= 0.0 {
                 pr.p_n = 0.0;
@@ -1120,108 +1167,78 @@ impl OwnPairs {
         }
     }
 
-    /// This step's supports from rapier's contacts of the particles (see
-    /// [`OwnPairs::on_rapier_contacts`]) within `reach`, warm-started from the previous
-    /// step's by (particle, collider, manifold, point).
-    fn prepare_contacts(&mut self, world: &PhysicsWorld, reach: f64, dt: f64) {
+    /// This step's supports from the panel deck's cuboids (see
+    /// [`OwnPairs::on_panel_deck`]) within `reach` plus what the particle and the
+    /// cuboid may travel in the step, warm-started from the previous
+    /// step's by (particle, collider, piece).
+    fn prepare_boxes(&mut self, world: &PhysicsWorld, reach: f64, dt: f64) {
         std::mem::swap(&mut self.walls, &mut self.walls_previous);
         self.walls.clear();
         self.support_bodies.clear();
+        let Some(mut boxes) = self.boxes.take() else {
+            return;
+        };
+        boxes.update(world, dt);
+        let mut near = std::mem::take(&mut self.near);
         let mut old = 0;
         for k in 0..self.pos.len() {
             if self.retired[k] {
                 continue;
             }
-            let first = self.walls.len();
-            let (ck, p, r) = (self.colliders[k], self.pos[k], self.radius[k]);
-            for pair in world.narrow_phase.contact_pairs_with(ck) {
-                let mine_first = pair.collider1 == ck;
-                let other = if mine_first {
-                    pair.collider2
-                } else {
-                    pair.collider1
-                };
-                let Some(co) = world.colliders.get(other) else {
-                    continue;
-                };
-                let handle = co.parent();
-                let body = handle.and_then(|b| world.bodies.get(b));
-                let sb = match (handle, body) {
-                    (Some(h), Some(b)) if b.is_dynamic() => self.support_body(h, b),
+            let (p, r) = (self.pos[k], self.radius[k]);
+            near.clear();
+            boxes.near(p, r + reach + self.travel[k], |c| near.push(c));
+            for c in &near {
+                let body = c.body.and_then(|b| world.bodies.get(b).map(|rb| (b, rb)));
+                let sb = match body {
+                    Some((h, b)) if b.is_dynamic() => self.support_body(h, b),
                     _ => NO_BODY,
                 };
-                let index = u64::from(other.into_raw_parts().0);
-                for (mi, m) in pair.manifolds().iter().enumerate() {
-                    let (sub, local_n) = if mine_first {
-                        (m.subshape_pos2(), m.local_n2)
-                    } else {
-                        (m.subshape_pos1(), m.local_n1)
-                    };
-                    let pose = match sub {
-                        Some(s) => *co.position() * *s,
-                        None => *co.position(),
-                    };
-                    let nv = pose.rotation * local_n;
-                    let n = [nv.x, nv.y, nv.z];
-                    for (pi, point) in m.points.iter().enumerate() {
-                        let qv = pose
-                            * if mine_first {
-                                point.local_p2
-                            } else {
-                                point.local_p1
-                            };
-                        let q = [qv.x, qv.y, qv.z];
-                        let centre_gap = dot([p[0] - q[0], p[1] - q[1], p[2] - q[2]], n);
-                        let gap = centre_gap - r;
-                        if gap >= reach || centre_gap <= 0.0 {
-                            continue;
-                        }
-                        let v = body.map_or(Vector::ZERO, |b| b.velocity_at_point(qv));
-                        self.walls.push(WallContact {
-                            k: k as u32,
-                            side: RAPIER_CONTACT,
-                            key: index << 24 | (mi.min(0xfff) as u64) << 12 | pi.min(0xfff) as u64,
-                            q,
-                            n,
-                            gap,
-                            wall_v: if sb == NO_BODY {
-                                [v.x, v.y, v.z]
-                            } else {
-                                self.support_bodies[sb as usize].point_velocity(q)
-                            },
-                            mu: m.data.friction,
-                            p_n: 0.0,
-                            p_t: [0.0; 3],
-                            sb,
-                            seed: 0.0,
-                            p_sum: 0.0,
-                        });
-                    }
-                }
-            }
-            self.walls[first..].sort_unstable_by_key(|w| w.key);
-            for c in first..self.walls.len() {
-                let key = (k as u32, self.walls[c].key);
+                let wall_v = if sb == NO_BODY {
+                    let v = body.map_or(Vector::ZERO, |(_, b)| {
+                        b.velocity_at_point(Vector::new(c.q[0], c.q[1], c.q[2]))
+                    });
+                    [v.x, v.y, v.z]
+                } else {
+                    self.support_bodies[sb as usize].point_velocity(c.q)
+                };
+                let key = u64::from(c.collider) << 32 | u64::from(c.piece);
+                let (mut p_n, mut p_t, mut p_sum) = (0.0, [0.0; 3], 0.0);
                 while old < self.walls_previous.len()
-                    && (self.walls_previous[old].k, self.walls_previous[old].key) < key
+                    && (self.walls_previous[old].k, self.walls_previous[old].key) < (k as u32, key)
                 {
                     old += 1;
                 }
                 if let Some(q) = self.walls_previous.get(old)
-                    && (q.k, q.key) == key
+                    && (q.k, q.key) == (k as u32, key)
                 {
-                    let n = self.walls[c].n;
-                    self.walls[c].p_n = q.p_n;
-                    self.walls[c].p_sum = q.p_sum;
-                    self.walls[c].p_t = tangential(q.p_t, n);
-                    let imp = contact_impulse(self.walls[c].p_n, n, self.walls[c].p_t);
-                    if imp != [0.0; 3] {
-                        self.push_wall(c, imp);
-                    }
+                    (p_n, p_t, p_sum) = (q.p_n, tangential(q.p_t, c.n), q.p_sum);
                 }
-                self.wall_seed(c, dt);
+                self.walls.push(WallContact {
+                    k: k as u32,
+                    side: BOX_CONTACT,
+                    key,
+                    q: c.q,
+                    n: c.n,
+                    gap: c.centre_gap - r,
+                    wall_v,
+                    mu: c.friction,
+                    p_n,
+                    p_t,
+                    sb,
+                    seed: 0.0,
+                    p_sum,
+                });
+                let w = self.walls.len() - 1;
+                let imp = contact_impulse(p_n, c.n, p_t);
+                if imp != [0.0; 3] {
+                    self.push_wall(w, imp);
+                }
+                self.wall_seed(w, dt);
             }
         }
+        self.near = near;
+        self.boxes = Some(boxes);
     }
 
     /// How far ahead, s, a contact new in a step of `dt` is tested for touching within

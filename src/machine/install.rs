@@ -140,11 +140,13 @@ pub fn install(tb: &mut Testbed, scenario: &Scenario) -> Result<(), TestbedError
     let n = deck.bed.len();
     // Our own pairs solve at least the deck's substeps (their step then resolves the
     // contacts as rapier's does; the tray's default of two is too coarse at 4e-4 s).
-    let own_pairs = (particles.pair_contacts == crate::scenario::PairContacts::Own).then(|| {
+    let own_pairs = if particles.pair_contacts == crate::scenario::PairContacts::Own {
         let mut s = particles.own_pairs;
         s.substeps = s.substeps.max(substeps as usize);
-        crate::dem::OwnPairs::on_rapier_contacts(&mut deck_world, &deck.bed).with_settings(s)
-    });
+        Some(crate::dem::OwnPairs::on_panel_deck(&mut deck_world, &deck.bed)?.with_settings(s))
+    } else {
+        None
+    };
     let copies = config.panel_chain_copies as f64;
     let frames_3d = match gravity_3d {
         Some(g) => Some(super::frames3d::couple(

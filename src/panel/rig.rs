@@ -176,12 +176,13 @@ impl IdentificationRig {
         )?;
         let hooks = deck.hooks();
         // At least the world's substeps, as on the loaded machine.
-        let own_pairs =
-            (particles.pair_contacts == crate::scenario::PairContacts::Own).then(|| {
-                let mut s = particles.own_pairs;
-                s.substeps = s.substeps.max(cfg.solver_iterations.max(1) as usize);
-                crate::dem::OwnPairs::on_rapier_contacts(&mut world, &deck.bed).with_settings(s)
-            });
+        let own_pairs = if particles.pair_contacts == crate::scenario::PairContacts::Own {
+            let mut s = particles.own_pairs;
+            s.substeps = s.substeps.max(cfg.solver_iterations.max(1) as usize);
+            Some(crate::dem::OwnPairs::on_panel_deck(&mut world, &deck.bed)?.with_settings(s))
+        } else {
+            None
+        };
         Ok(Self {
             world,
             deck,

@@ -1,6 +1,7 @@
 //! Our own particle pairs on the loaded machine (`particles.pair_contacts: Own` with a
-//! panel chain between the frames, `dem::OwnPairs::on_rapier_contacts`): the pair solve
-//! leans on rapier's particle–panel and particle–wall contacts, and
+//! panel chain between the frames, `dem::OwnPairs::on_panel_deck`): the pair solve
+//! leans on the panel segments, baffles and end walls as cuboids of its own (rapier
+//! makes no particle contact), and
 //! - the bed landed on the running panel does not sink into itself or through the panel
 //!   (overlaps like rapier's pairs give), and the frames move as with rapier's pairs;
 //! - particles that pass an aperture leave the pair solve with the world: fine ones
