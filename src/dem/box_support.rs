@@ -249,6 +249,56 @@ mod tests {
         (a - b).length() < 1e-12
     }
 
+    /// A world with the paper's segment plate (fixed) and, if `ball`, a ball collider.
+    fn plate_world(ball: bool) -> (PhysicsWorld, super::super::AperturePlate) {
+        use rapier3d_f64::prelude::{ColliderBuilder, RigidBodyBuilder};
+        let mut world = PhysicsWorld::default();
+        let plate = super::super::AperturePlate::paper_segment(16);
+        let body = world.insert_body(RigidBodyBuilder::fixed().translation(Vector::Y));
+        let c = super::super::aperture_plate(&plate)
+            .unwrap()
+            .user_data(MaterialTag::Panel.user_data(0));
+        world.insert_collider(c, Some(body));
+        if ball {
+            world.insert_collider(ColliderBuilder::ball(0.01), None);
+        }
+        (world, plate)
+    }
+
+    #[test]
+    fn a_sphere_on_the_apertured_plate_meets_the_web_and_not_the_hole() {
+        let (world, plate) = plate_world(false);
+        let table = MaterialTable::from_config(&crate::dem::ParticlesConfig::default());
+        let groups = rapier3d_f64::prelude::InteractionGroups::all();
+        let mut s = BoxSupports::from_world(&world, &[], groups, &table).unwrap();
+        s.update(&world, 1e-3);
+        let top = 1.0 + 0.5 * plate.thickness_m;
+        let r = 4.5e-3;
+        let found = |p: [f64; 3], r: f64| {
+            let mut out = Vec::new();
+            s.near(p, r + 1e-4, |c| out.push(c));
+            out
+        };
+        // Over a web between two holes (the holes sit at z = 0, ±30, ±60 mm): one
+        // piece, straight below, the panel's friction.
+        let on_web = found([0.0, top + r + 5e-5, 0.015], r);
+        assert_eq!(on_web.len(), 1, "{on_web:?}");
+        let c = on_web[0];
+        assert!((c.n[1] - 1.0).abs() < 1e-12 && (c.centre_gap - r - 5e-5).abs() < 1e-12);
+        assert_eq!(c.friction, table.friction_of(MaterialTag::Particle, MaterialTag::Panel));
+        // In the middle of a hole (8 × 25 mm) at the face's height: a 3 mm sphere is
+        // clear of every piece, a 4.5 mm one (wider than the hole) rests on its two
+        // long edges.
+        assert!(found([0.0, top, 0.0], 3e-3).is_empty());
+        let wedged = found([0.0, top, 0.0], r);
+        assert_eq!(wedged.len(), 2, "{wedged:?}");
+        assert!(wedged.iter().all(|c| c.n[0].abs() == 1.0 && (c.centre_gap - 4e-3).abs() < 1e-12));
+        // A ball collider is no support the solve can take.
+        let (world, _) = plate_world(true);
+        let e = BoxSupports::from_world(&world, &[], groups, &table).unwrap_err();
+        assert!(e.to_string().contains("particles.pair_contacts"), "{e}");
+    }
+
     #[test]
     fn the_closest_point_of_a_turned_cuboid() {
         // A 2 × 0.4 × 1 cuboid at (1, 2, 3), turned 90° about z: its long side along y.
