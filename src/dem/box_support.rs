@@ -285,14 +285,21 @@ mod tests {
         assert_eq!(on_web.len(), 1, "{on_web:?}");
         let c = on_web[0];
         assert!((c.n[1] - 1.0).abs() < 1e-12 && (c.centre_gap - r - 5e-5).abs() < 1e-12);
-        assert_eq!(c.friction, table.friction_of(MaterialTag::Particle, MaterialTag::Panel));
+        assert_eq!(
+            c.friction,
+            table.friction_of(MaterialTag::Particle, MaterialTag::Panel)
+        );
         // In the middle of a hole (8 × 25 mm) at the face's height: a 3 mm sphere is
         // clear of every piece, a 4.5 mm one (wider than the hole) rests on its two
         // long edges.
         assert!(found([0.0, top, 0.0], 3e-3).is_empty());
         let wedged = found([0.0, top, 0.0], r);
         assert_eq!(wedged.len(), 2, "{wedged:?}");
-        assert!(wedged.iter().all(|c| c.n[0].abs() == 1.0 && (c.centre_gap - 4e-3).abs() < 1e-12));
+        assert!(
+            wedged
+                .iter()
+                .all(|c| c.n[0].abs() == 1.0 && (c.centre_gap - 4e-3).abs() < 1e-12)
+        );
         // A ball collider is no support the solve can take.
         let (world, _) = plate_world(true);
         let e = BoxSupports::from_world(&world, &[], groups, &table).unwrap_err();

@@ -303,8 +303,9 @@ pub struct OwnPairs {
     gravity_substeps: usize,
     /// The velocity each particle was given on top of its own for rapier's coming step,
     /// m/s, so that rapier's integration moves it by the push-out shift and the gravity
-    /// ramp too (the tray, see [`OwnPairs::after_step`]); empty where the shift is set
-    /// as a translation (the panel deck).
+    /// ramp too (the tray and the panel deck, whose particles have no collider: see
+    /// [`OwnPairs::after_step`]); empty where the shift is set as a translation (rapier
+    /// still makes the particles' wall contacts).
     carry: Vec<[f64; 3]>,
     /// The dynamic bodies the particles lean on this step (kept supports only).
     support_bodies: Vec<SupportBody>,
@@ -432,9 +433,13 @@ impl OwnPairs {
         // Nor has its continuous collision detection anything to sweep (the particles
         // have no collider), but it measures every dynamic body's motion after the solve
         // unless it is off.
+        // On the panel deck rapier keeps its substeps for the panel's joints, and no
+        // body there uses CCD.
         let ip = &mut world.integration_parameters;
-        let gravity_substeps = if supports.is_some() {
+        if take_out {
             ip.max_ccd_substeps = 0;
+        }
+        let gravity_substeps = if supports.is_some() {
             std::mem::replace(&mut ip.num_solver_iterations, 1).max(1)
         } else {
             1
@@ -489,7 +494,7 @@ impl OwnPairs {
             near: Vec::new(),
             rapier_rules: supports.is_some(),
             gravity_substeps,
-            carry: if supports.is_some() {
+            carry: if take_out {
                 vec![[0.0; 3]; n]
             } else {
                 Vec::new()
@@ -744,12 +749,14 @@ impl OwnPairs {
             b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
         }
         let ns = substeps as f64;
-        // The tray carries the push-out through rapier's integration (see `carry`),
-        // and rapier steps its particles in one substep where its S substeps would
-        // have moved a body by v dt + g dt² (S + 1) / (2 S) (each adds g h, then moves
-        // by the velocity for h), one by v dt + g dt²: the carry makes up the
-        // difference. Elsewhere rapier keeps its substeps and there is none.
+        // Without particle colliders the push-out is carried through rapier's
+        // integration (see `carry`). In the tray rapier steps its particles in one
+        // substep where its S substeps would have moved a body by v dt + g dt² (S + 1)
+        // / (2 S) (each adds g h, then moves by the velocity for h), one by v dt + g dt²:
+        // the carry makes up the difference. On the panel deck rapier keeps its
+        // substeps and there is none.
         let carrying = !self.carry.is_empty();
+        let max_speed = ip.max_linear_velocity();
         let ramp = if carrying {
             let s_g = self.gravity_substeps as f64;
             [0, 1, 2].map(|a| -g[a] * dt * dt * (s_g - 1.0) / (2.0 * s_g))
@@ -786,15 +793,22 @@ impl OwnPairs {
             };
             if carrying {
                 let c = [dx[0] / dt, dx[1] / dt, dx[2] / dt];
-                self.carry[k] = c;
                 let v = [
                     v[0] + dv[0] + c[0],
                     v[1] + dv[1] + c[1],
                     v[2] + dv[2] + c[2],
                 ];
-                b.set_linvel(Vector::new(v[0], v[1], v[2]), true);
-                b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
-                continue;
+                // Rapier caps a body's speed in its step: a carry that would cross the
+                // cap would move the particle short of its shift and then be taken
+                // back whole (a 3 200-particle bed crushed on the 150 mm panel pushed
+                // spheres out by up to 11 mm in a step, carried at 28 m/s, and the run
+                // blew up). Such a particle takes its shift as a translation.
+                if dot(v, v) <= max_speed * max_speed {
+                    self.carry[k] = c;
+                    b.set_linvel(Vector::new(v[0], v[1], v[2]), true);
+                    b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
+                    continue;
+                }
             }
             if dx != [0.0; 3] {
                 let p = b.translation();
@@ -806,7 +820,7 @@ impl OwnPairs {
     }
 
     /// Right after rapier's step: take off the velocity that carried the push-out shift
-    /// and the gravity ramp through rapier's integration (the tray), and give `each`
+    /// and the gravity ramp through rapier's integration (the tray, the panel deck), and give `each`
     /// particle's index and centre (m). Setting the shift as a translation instead
     /// made rapier update the body's world mass properties twice more per step and
     /// mark its pose changed: 0.91-0.96x the CPU per particle-step at 800 and 3 200

@@ -280,6 +280,52 @@ fn a_thrown_sphere_flies_as_with_rapiers_substeps() {
     }
 }
 
+/// The push-out is carried through rapier's step as extra velocity, and rapier caps a
+/// body's speed: a sphere whose carry would cross the cap takes its push-out as a
+/// translation instead, and comes out of the deck as without the cap.
+#[test]
+fn a_push_out_beyond_rapiers_speed_cap_is_not_cut_short() {
+    let push_out = |cap_m_s: f64| {
+        let mut t = thrown_sphere(PairContacts::Own);
+        let b = t.bed.bodies[0];
+        let r = t.bed.spawned[0].radius_m;
+        // Sunk 1 mm into the deck, at rest.
+        t.world.bodies[b].set_translation(Vector::new(0.0, r - 1e-3, 0.0), true);
+        t.world.bodies[b].set_linvel(Vector::ZERO, true);
+        t.world.bodies[b].set_angvel(Vector::ZERO, true);
+        let ip = &mut t.world.integration_parameters;
+        ip.normalized_max_linear_velocity = cap_m_s / ip.length_unit;
+        let mut top = Vec::new();
+        for _ in 0..40 {
+            t.run(1, 1);
+            let body = &t.world.bodies[b];
+            top.push((body.translation().y, body.linvel().length()));
+        }
+        top
+    };
+    let free = push_out(1e9);
+    // A cap above every speed the sphere reaches, below its speed plus the carry.
+    let cap = 0.02;
+    let slow = free.iter().map(|s| s.1).fold(0.0, f64::max);
+    assert!(slow < cap, "the sphere moves at up to {slow} m/s");
+    let capped = push_out(cap);
+    let r = 7.5e-3;
+    // Pushed up by 0.35 mm in the 40 steps.
+    assert!(
+        free[39].0 > r - 1e-3 + 0.2e-3,
+        "pushed out to {} m (radius {r} m)",
+        free[39].0
+    );
+    for (i, (a, b)) in free.iter().zip(&capped).enumerate() {
+        assert!(
+            (a.0 - b.0).abs() < 1e-12,
+            "step {i}: the centre at {} m with the cap, {} m without",
+            b.0,
+            a.0
+        );
+    }
+}
+
 /// Two free spheres without gravity: `b` moves at `v` (m/s) towards `a` at rest, offset
 /// sideways by `offset_m`; returns the spheres' masses and final velocities.
 fn impact(
