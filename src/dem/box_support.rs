@@ -59,7 +59,8 @@ pub(super) struct BoxContact {
 pub(super) struct BoxSupports {
     colliders: Vec<SupportCollider>,
     boxes: Vec<WorldBox>,
-    /// Per collider: its cuboids' range in `boxes` and their bounding box.
+    /// Per collider: its cuboids' range in `boxes` and their bounding box, grown (as
+    /// each cuboid's) by `travel`.
     spans: Vec<(usize, usize, Vector, Vector)>,
     /// Per collider: how far its surface may move in the coming step, m.
     travel: Vec<f64>,
@@ -153,7 +154,6 @@ impl BoxSupports {
                     hi: h,
                 });
             }
-            self.spans.push((first, self.boxes.len(), lo, hi));
             // The body's speed, and its spin times the farthest corner of the
             // collider's bounding box from its centre of mass.
             let travel = c.body.and_then(|b| world.bodies.get(b)).map_or(0.0, |b| {
@@ -162,6 +162,13 @@ impl BoxSupports {
                 (b.linvel().length() + b.angvel().length() * far) * dt
             });
             self.travel.push(travel);
+            // The bounding boxes grown by that travel, for `near`'s quick rejection.
+            let grow = Vector::splat(travel);
+            for bx in &mut self.boxes[first..] {
+                bx.lo -= grow;
+                bx.hi += grow;
+            }
+            self.spans.push((first, self.boxes.len(), lo - grow, hi + grow));
         }
     }
 
@@ -170,13 +177,13 @@ impl BoxSupports {
     /// in collider then piece order.
     pub fn near(&self, p: [f64; 3], within: f64, mut each: impl FnMut(BoxContact)) {
         let p = Vector::new(p[0], p[1], p[2]);
+        let (plo, phi) = (p - Vector::splat(within), p + Vector::splat(within));
+        let overlaps = |lo: Vector, hi: Vector| plo.cmple(hi).all() && phi.cmpge(lo).all();
         for (ci, &(a, b, lo, hi)) in self.spans.iter().enumerate() {
-            let within = within + self.travel[ci];
-            let (plo, phi) = (p - Vector::splat(within), p + Vector::splat(within));
-            let overlaps = |lo: Vector, hi: Vector| plo.cmple(hi).all() && phi.cmpge(lo).all();
             if a == b || !overlaps(lo, hi) {
                 continue;
             }
+            let within = within + self.travel[ci];
             let c = &self.colliders[ci];
             for (pi, bx) in self.boxes[a..b].iter().enumerate() {
                 if !overlaps(bx.lo, bx.hi) {
