@@ -168,7 +168,8 @@ impl BoxSupports {
                 bx.lo -= grow;
                 bx.hi += grow;
             }
-            self.spans.push((first, self.boxes.len(), lo - grow, hi + grow));
+            self.spans
+                .push((first, self.boxes.len(), lo - grow, hi + grow));
         }
     }
 

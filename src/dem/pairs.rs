@@ -303,9 +303,10 @@ pub struct OwnPairs {
     gravity_substeps: usize,
     /// The velocity each particle was given on top of its own for rapier's coming step,
     /// m/s, so that rapier's integration moves it by the push-out shift and the gravity
-    /// ramp too (the tray and the panel deck, whose particles have no collider: see
-    /// [`OwnPairs::after_step`]); empty where the shift is set as a translation (rapier
-    /// still makes the particles' wall contacts).
+    /// ramp too (the tray: see [`OwnPairs::after_step`]); empty where the shift is set
+    /// as a translation (the panel deck: carried there, the wide 12 800-particle deck
+    /// blew up at 0.23 s where translations ran on, docs/dem.md "The panel deck's own
+    /// supports").
     carry: Vec<[f64; 3]>,
     /// The dynamic bodies the particles lean on this step (kept supports only).
     support_bodies: Vec<SupportBody>,
@@ -434,7 +435,7 @@ impl OwnPairs {
         // have no collider), but it measures every dynamic body's motion after the solve
         // unless it is off.
         // On the panel deck rapier keeps its substeps for the panel's joints, and no
-        // body there uses CCD.
+        // body there uses CCD either.
         let ip = &mut world.integration_parameters;
         if take_out {
             ip.max_ccd_substeps = 0;
@@ -494,7 +495,7 @@ impl OwnPairs {
             near: Vec::new(),
             rapier_rules: supports.is_some(),
             gravity_substeps,
-            carry: if take_out {
+            carry: if supports.is_some() {
                 vec![[0.0; 3]; n]
             } else {
                 Vec::new()
@@ -749,12 +750,11 @@ impl OwnPairs {
             b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
         }
         let ns = substeps as f64;
-        // Without particle colliders the push-out is carried through rapier's
-        // integration (see `carry`). In the tray rapier steps its particles in one
-        // substep where its S substeps would have moved a body by v dt + g dt² (S + 1)
-        // / (2 S) (each adds g h, then moves by the velocity for h), one by v dt + g dt²:
-        // the carry makes up the difference. On the panel deck rapier keeps its
-        // substeps and there is none.
+        // The tray carries the push-out through rapier's integration (see `carry`),
+        // and rapier steps its particles in one substep where its S substeps would
+        // have moved a body by v dt + g dt² (S + 1) / (2 S) (each adds g h, then moves
+        // by the velocity for h), one by v dt + g dt²: the carry makes up the
+        // difference. Elsewhere rapier keeps its substeps and there is none.
         let carrying = !self.carry.is_empty();
         let max_speed = ip.max_linear_velocity();
         let ramp = if carrying {
@@ -820,7 +820,7 @@ impl OwnPairs {
     }
 
     /// Right after rapier's step: take off the velocity that carried the push-out shift
-    /// and the gravity ramp through rapier's integration (the tray, the panel deck), and give `each`
+    /// and the gravity ramp through rapier's integration (the tray), and give `each`
     /// particle's index and centre (m). Setting the shift as a translation instead
     /// made rapier update the body's world mass properties twice more per step and
     /// mark its pose changed: 0.91-0.96x the CPU per particle-step at 800 and 3 200

@@ -69,9 +69,6 @@ pub(super) fn deck_step(mut deck: ResMut<DeckState>) {
         own.apply(&mut deck.world, None);
     }
     crate::dem::step_world(&mut deck.world, deck.hooks.as_ref());
-    if let Some(own) = &mut deck.own_pairs {
-        own.after_step(&mut deck.world, |_, _| {});
-    }
 }
 
 /// Move clamps and walls with the frames, advance the panel's tension laws, and note

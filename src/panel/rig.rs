@@ -201,9 +201,6 @@ impl IdentificationRig {
             own.apply(&mut self.world, None);
         }
         crate::dem::step_world(&mut self.world, self.hooks.as_ref());
-        if let Some(own) = &mut self.own_pairs {
-            own.after_step(&mut self.world, |_, _| {});
-        }
     }
 
     /// Run the settle phase and return the mean vertical force the panel puts on both
