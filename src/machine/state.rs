@@ -28,8 +28,8 @@ pub struct DeckState {
     pub deck: PanelDeck,
     /// Contact hooks for pairwise coefficients the Max rule cannot express.
     pub(super) hooks: Option<crate::dem::PairwiseMaterials>,
-    /// The particle–particle contacts of our own (`particles.pair_contacts: Own`),
-    /// leaning on rapier's particle–panel and particle–wall contacts.
+    /// The particle contacts of our own (`particles.pair_contacts: Own`): pairs, and
+    /// the panel segments, baffles and end walls as cuboids (rapier makes none).
     pub own_pairs: Option<crate::dem::OwnPairs>,
     /// Identical panels the simulated one stands for (forces on the frames × this).
     pub copies: f64,

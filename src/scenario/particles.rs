@@ -336,7 +336,7 @@ pub enum PairContacts {
     /// flipflow's own pair solver on compact arrays (`crate::dem::OwnPairs`); the
     /// particles stay rapier bodies. The tray world (one f64 world: its deck and walls
     /// are solved with the pairs, rapier makes no particle contact), the loaded machine
-    /// and the identification rig (the panel deck, leaning on rapier's particle–panel
-    /// and particle–wall contacts, which rapier keeps).
+    /// and the identification rig (the panel deck: its segments, baffles and end walls
+    /// solved with the pairs as cuboids, rapier makes no particle contact).
     Own,
 }
