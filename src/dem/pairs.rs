@@ -1195,13 +1195,24 @@ impl OwnPairs {
         boxes.update(world, dt);
         let mut near = std::mem::take(&mut self.near);
         let mut old = 0;
+        // A support contact takes part within what the fastest two particles travel in
+        // the step (the old reach of every contact): within each particle's own travel
+        // only, spheres kicked by the bed faster than they started escaped at the corner
+        // of the end wall and a baffle of the 12 800-particle machine (docs/dem.md).
+        let fastest = self
+            .travel
+            .iter()
+            .zip(&self.retired)
+            .filter(|(_, r)| !**r)
+            .fold(0.0f64, |m, (t, _)| m.max(*t));
+        let reach = reach + 2.0 * fastest;
         for k in 0..self.pos.len() {
             if self.retired[k] {
                 continue;
             }
             let (p, r) = (self.pos[k], self.radius[k]);
             near.clear();
-            boxes.near(p, r + reach + self.travel[k], |c| near.push(c));
+            boxes.near(p, r + reach, |c| near.push(c));
             for c in &near {
                 let body = c.body.and_then(|b| world.bodies.get(b).map(|rb| (b, rb)));
                 let sb = match body {
