@@ -270,8 +270,9 @@ pub struct OwnPairs {
     scratch: Vec<u32>,
     /// Positions at the last rebuild of the pair list.
     anchor: Vec<[f64; 3]>,
-    /// How far each particle may travel in the coming step, m.
+    /// How far each particle may travel in the coming step, m, and the two largest.
     travel: Vec<f64>,
+    fastest: [f64; 2],
     built: bool,
     /// The skin the list was last built with, m.
     built_skin: f64,
@@ -396,6 +397,15 @@ fn contact_impulse(p_n: f64, n: [f64; 3], p_t: [f64; 3]) -> [f64; 3] {
     ]
 }
 
+/// Keep the two largest values seen in `top` (largest first) as `x` comes.
+fn keep_two_largest(top: &mut [f64; 2], x: f64) {
+    if x > top[0] {
+        *top = [x, top[0]];
+    } else if x > top[1] {
+        top[1] = x;
+    }
+}
+
 fn scaled(a: f64, x: [f64; 3]) -> [f64; 3] {
     [a * x[0], a * x[1], a * x[2]]
 }
@@ -481,6 +491,7 @@ impl OwnPairs {
             scratch: Vec::new(),
             anchor: vec![[0.0; 3]; n],
             travel: vec![0.0; n],
+            fastest: [0.0; 2],
             built: false,
             built_skin: 0.0,
             skin: PAIR_SKIN_RADII * radius.iter().copied().fold(f64::INFINITY, f64::min),
@@ -585,6 +596,8 @@ impl OwnPairs {
         // The two largest of (displacement since the last rebuild + travel in the
         // coming step), m.
         let mut top = [0.0f64; 2];
+        // The two largest travels alone.
+        let mut fastest = [0.0f64; 2];
         for k in 0..n {
             if self.retired[k] {
                 continue;
@@ -612,13 +625,10 @@ impl OwnPairs {
                 self.pos[k][1] - self.anchor[k][1],
                 self.pos[k][2] - self.anchor[k][2],
             ];
-            let m = dot(d, d).sqrt() + travel;
-            if m > top[0] {
-                top = [m, top[0]];
-            } else if m > top[1] {
-                top[1] = m;
-            }
+            keep_two_largest(&mut top, dot(d, d).sqrt() + travel);
+            keep_two_largest(&mut fastest, travel);
         }
+        self.fastest = fastest;
         // A contact takes part in the step within rapier's prediction distance, as
         // rapier's narrow phase gives it (a faster pair is met a step later,
         // overlapping by what it closed beyond it), or, on the panel deck, within that
@@ -632,18 +642,7 @@ impl OwnPairs {
         // panel threw one sphere at 9 m/s, docs/dem.md "The panel deck's supports".)
         let pd = ip.prediction_distance();
         if !self.built || pd + top[0] + top[1] > self.built_skin {
-            let mut e = [0.0f64; 2];
-            for (k, &t) in self.travel.iter().enumerate() {
-                if self.retired[k] {
-                    continue;
-                }
-                if t > e[0] {
-                    e = [t, e[0]];
-                } else if t > e[1] {
-                    e[1] = t;
-                }
-            }
-            self.built_skin = self.skin.max(2.0 * (pd + e[0] + e[1]));
+            self.built_skin = self.skin.max(2.0 * (pd + fastest[0] + fastest[1]));
             self.rebuild(self.built_skin);
         }
         let per_pair = !self.rapier_rules;
@@ -1195,17 +1194,11 @@ impl OwnPairs {
         boxes.update(world, dt);
         let mut near = std::mem::take(&mut self.near);
         let mut old = 0;
-        // A support contact takes part within what the fastest two particles travel in
+        // A support contact takes part within twice the fastest particle's travel in
         // the step (the old reach of every contact): within each particle's own travel
         // only, spheres kicked by the bed faster than they started escaped at the corner
         // of the end wall and a baffle of the 12 800-particle machine (docs/dem.md).
-        let fastest = self
-            .travel
-            .iter()
-            .zip(&self.retired)
-            .filter(|(_, r)| !**r)
-            .fold(0.0f64, |m, (t, _)| m.max(*t));
-        let reach = reach + 2.0 * fastest;
+        let reach = reach + 2.0 * self.fastest[0];
         for k in 0..self.pos.len() {
             if self.retired[k] {
                 continue;
