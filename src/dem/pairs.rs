@@ -1423,7 +1423,8 @@ impl OwnPairs {
         if dp != 0.0 {
             self.push_wall(c, scaled(dp, w.n));
         }
-        if !friction {
+        // As for a pair: no impulse, nothing for friction to do.
+        if !friction || (p_n == 0.0 && w.p_t == [0.0; 3]) {
             return;
         }
         let (pt, dpt) = coulomb(w.p_t, m_t, vrel(self), w.n, w.mu * p_n);
@@ -1478,7 +1479,11 @@ impl OwnPairs {
         if dp != 0.0 {
             self.push(c, scaled(dp, pr.n));
         }
-        if !friction {
+        // No normal impulse and none tangential: the Coulomb disc is a point and the
+        // friction update would leave the impulse at zero (most listed pairs within
+        // reach are not touching: 83-94 % of friction updates in the tray and on the
+        // panel deck, docs/dem.md).
+        if !friction || (p_n == 0.0 && pr.p_t == [0.0; 3]) {
             return;
         }
         let vrel = self.relative_velocity(c);
