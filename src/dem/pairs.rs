@@ -298,6 +298,11 @@ pub struct OwnPairs {
     /// both passes and the prediction distance plus what the contact's two bodies may
     /// travel in the step.
     rapier_rules: bool,
+    /// Whether setting a particle's velocity or pose wakes it. A particle that can never
+    /// sleep (`can_sleep(false)`, as the bed's are) need not be woken, and rapier's
+    /// `wake_up` reads and writes the body's activation: one more cache line per body
+    /// and call, about 7 ns per particle-step at 12 800 particles (docs/dem.md).
+    wake: bool,
     /// The solver substeps whose integration of gravity the carry reproduces while
     /// rapier steps the particles in one (the tray: rapier has no particle contact to
     /// solve, see [`OwnPairs::new`]); 1 where rapier keeps its own substeps.
@@ -472,6 +477,10 @@ impl OwnPairs {
             inv_mass.push(1.0 / m);
             inv_inertia.push(1.0 / (0.4 * m * r * r));
         }
+        let wake = bed.bodies.iter().any(|&b| {
+            let a = world.bodies[b].activation();
+            a.sleeping || a.normalized_linear_threshold >= 0.0 || a.angular_threshold >= 0.0
+        });
         let t = &bed.table;
         let p = MaterialTag::Particle;
         Self {
@@ -505,6 +514,7 @@ impl OwnPairs {
             boxes,
             near: Vec::new(),
             rapier_rules: supports.is_some(),
+            wake,
             gravity_substeps,
             carry: if supports.is_some() {
                 vec![[0.0; 3]; n]
@@ -804,17 +814,23 @@ impl OwnPairs {
                 // blew up). Such a particle takes its shift as a translation.
                 if dot(v, v) <= max_speed * max_speed {
                     self.carry[k] = c;
-                    b.set_linvel(Vector::new(v[0], v[1], v[2]), true);
-                    b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
+                    b.set_linvel(Vector::new(v[0], v[1], v[2]), self.wake);
+                    b.set_angvel(Vector::new(w[0], w[1], w[2]), self.wake);
                     continue;
                 }
             }
             if dx != [0.0; 3] {
                 let p = b.translation();
-                b.set_translation(Vector::new(p.x + dx[0], p.y + dx[1], p.z + dx[2]), true);
+                b.set_translation(
+                    Vector::new(p.x + dx[0], p.y + dx[1], p.z + dx[2]),
+                    self.wake,
+                );
             }
-            b.set_linvel(Vector::new(v[0] + dv[0], v[1] + dv[1], v[2] + dv[2]), true);
-            b.set_angvel(Vector::new(w[0], w[1], w[2]), true);
+            b.set_linvel(
+                Vector::new(v[0] + dv[0], v[1] + dv[1], v[2] + dv[2]),
+                self.wake,
+            );
+            b.set_angvel(Vector::new(w[0], w[1], w[2]), self.wake);
         }
     }
 
@@ -834,7 +850,7 @@ impl OwnPairs {
                 && *c != [0.0; 3]
             {
                 let v = b.linvel();
-                b.set_linvel(Vector::new(v.x - c[0], v.y - c[1], v.z - c[2]), true);
+                b.set_linvel(Vector::new(v.x - c[0], v.y - c[1], v.z - c[2]), self.wake);
                 *c = [0.0; 3];
             }
             let p = b.translation();
