@@ -106,6 +106,11 @@ const BOX_CONTACT: u8 = u8::MAX;
 /// Unbiased relaxation iterations after the biased ones.
 pub const PAIR_RELAXATIONS: usize = 1;
 
+/// How far from zero, m/s, a resting pair's `vn + gap / h` must be for the pair solve
+/// to skip its update without the spin terms (see `OwnPairs::solve_pair`): far above
+/// their rounding, far below any speed that matters.
+const SPECULATIVE_MARGIN: f64 = 1e-6;
+
 /// The soft normal constraint of one pass: step, push-out rate, CFM factor and the
 /// push-out speed cap (0, 1 and 0: the unbiased relaxation), and whether the pass
 /// solves friction.
@@ -1485,6 +1490,21 @@ impl OwnPairs {
             friction,
         } = *soft;
         let pr = self.pairs[c];
+        // A pair apart that bore nothing (most pairs within reach: 1.2-1.8 per
+        // particle, 0.02-0.3 touching, in the tray) stays at zero while it does not
+        // approach faster than it closes its gap in the substep: `vn + gap / h >= 0`.
+        // The spin adds nothing to `vn` (its arms are along the normal) but rounding,
+        // far below `SPECULATIVE_MARGIN` at any speed below 1e8 m/s, so the linear
+        // velocities decide it without the spin's cross products, as the full update
+        // would (same bits).
+        if pr.p_n == 0.0 && pr.p_t == [0.0; 3] && pr.gap > 0.0 {
+            let (i, j) = (pr.i as usize, pr.j as usize);
+            let (vi, vj) = (self.vel[i], self.vel[j]);
+            let lin = dot([vj[0] - vi[0], vj[1] - vi[1], vj[2] - vi[2]], pr.n);
+            if lin * h + pr.gap >= SPECULATIVE_MARGIN * h {
+                return;
+            }
+        }
         let vrel = self.relative_velocity(c);
         let vn = dot(vrel, pr.n);
         let rhs = pr.gap.max(0.0) / h + (pr.gap * erp_inv_dt).clamp(-max_corr, 0.0);
