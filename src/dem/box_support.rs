@@ -64,7 +64,18 @@ pub(super) struct BoxSupports {
     spans: Vec<(usize, usize, Vector, Vector)>,
     /// Per collider: how far its surface may move in the coming step, m.
     travel: Vec<f64>,
+    /// The colliders by x for `near` ([`BoxSupports::index`]): per bin, in ascending
+    /// order, those whose span widened by `bin_pad` reaches into it.
+    bins: Vec<Vec<u32>>,
+    /// Lower x of the first bin, m, and the bins per metre.
+    bin_x0: f64,
+    bin_per_m: f64,
+    /// The widening the bins were made with, m (0: no bins).
+    bin_pad: f64,
 }
+
+/// Bins of [`BoxSupports::index`] (the paper's panel has 16 segments).
+const X_BINS: usize = 64;
 
 impl BoxSupports {
     /// Every collider of `world` but `particles` that a particle collider of the
@@ -116,12 +127,17 @@ impl BoxSupports {
             boxes: Vec::new(),
             spans: Vec::new(),
             travel: Vec::new(),
+            bins: vec![Vec::new(); X_BINS],
+            bin_x0: 0.0,
+            bin_per_m: 0.0,
+            bin_pad: 0.0,
         })
     }
 
     /// Pose every cuboid at its collider's present pose in `world`, and bound how far
     /// each collider's surface moves in a step of `dt` at its body's present velocity.
     pub fn update(&mut self, world: &PhysicsWorld, dt: f64) {
+        self.bin_pad = 0.0;
         self.boxes.clear();
         self.spans.clear();
         self.travel.clear();
@@ -173,16 +189,72 @@ impl BoxSupports {
         }
     }
 
+    /// Sort the colliders posed by the last [`update`](Self::update) into bins along x
+    /// for queries of [`near`](Self::near) within up to `pad` (m): a sphere then
+    /// tests the few colliders of its bin, the panel's plates under it, the baffles
+    /// and an end wall, instead of all twenty (the same cuboids in the same order).
+    pub fn index(&mut self, pad: f64) {
+        // A hair wider than `pad`, so that rounding never leaves out a collider the
+        // test in `near` would take.
+        let pad = pad * (1.0 + 1e-9) + 1e-9;
+        let live = || self.spans.iter().filter(|s| s.0 != s.1);
+        let x0 = live().map(|s| s.2.x).fold(f64::INFINITY, f64::min) - pad;
+        let x1 = live().map(|s| s.3.x).fold(f64::NEG_INFINITY, f64::max) + pad;
+        self.bin_pad = 0.0;
+        let usable = x0.is_finite() && x1.is_finite() && x1 > x0;
+        if !usable {
+            return;
+        }
+        self.bin_x0 = x0;
+        self.bin_per_m = X_BINS as f64 / (x1 - x0);
+        for bin in &mut self.bins {
+            bin.clear();
+        }
+        for (ci, &(a, b, lo, hi)) in self.spans.iter().enumerate() {
+            if a == b {
+                continue;
+            }
+            let (first, last) = (self.bin_of(lo.x - pad), self.bin_of(hi.x + pad));
+            for bin in &mut self.bins[first..=last] {
+                bin.push(ci as u32);
+            }
+        }
+        self.bin_pad = pad;
+    }
+
+    /// The bin of `x`, clamped to the bins.
+    fn bin_of(&self, x: f64) -> usize {
+        (((x - self.bin_x0) * self.bin_per_m).floor().max(0.0) as usize).min(X_BINS - 1)
+    }
+
     /// Each cuboid (posed by the last [`update`](Self::update)) whose surface lies
     /// within `within` of the centre `p` plus what its collider may move in the step,
     /// in collider then piece order.
     pub fn near(&self, p: [f64; 3], within: f64, mut each: impl FnMut(BoxContact)) {
+        if within <= self.bin_pad {
+            let x = (p[0] - self.bin_x0) * self.bin_per_m;
+            // Outside the bins no collider is within `within`.
+            if x >= 0.0 && x < X_BINS as f64 {
+                for &ci in &self.bins[self.bin_of(p[0])] {
+                    self.near_in(ci as usize, p, within, &mut each);
+                }
+            }
+            return;
+        }
+        for ci in 0..self.spans.len() {
+            self.near_in(ci, p, within, &mut each);
+        }
+    }
+
+    /// [`near`](Self::near) for collider `ci`.
+    fn near_in(&self, ci: usize, p: [f64; 3], within: f64, each: &mut impl FnMut(BoxContact)) {
         let p = Vector::new(p[0], p[1], p[2]);
         let (plo, phi) = (p - Vector::splat(within), p + Vector::splat(within));
         let overlaps = |lo: Vector, hi: Vector| plo.cmple(hi).all() && phi.cmpge(lo).all();
-        for (ci, &(a, b, lo, hi)) in self.spans.iter().enumerate() {
+        {
+            let (a, b, lo, hi) = self.spans[ci];
             if a == b || !overlaps(lo, hi) {
-                continue;
+                return;
             }
             let within = within + self.travel[ci];
             let c = &self.colliders[ci];
@@ -312,6 +384,71 @@ mod tests {
         let (world, _) = plate_world(true);
         let e = BoxSupports::from_world(&world, &[], groups, &table).unwrap_err();
         assert!(e.to_string().contains("particles.pair_contacts"), "{e}");
+    }
+
+    #[test]
+    fn the_x_bins_find_what_the_whole_search_finds() {
+        use rapier3d_f64::prelude::{ColliderBuilder, RigidBodyBuilder};
+        // Six apertured plates in a row along x, turned a little each, and two long
+        // cuboids beside them (a deck and its baffles, as on the panel deck).
+        let mut world = PhysicsWorld::default();
+        let plate = super::super::AperturePlate::paper_segment(16);
+        for i in 0..6 {
+            let body = world.insert_body(
+                RigidBodyBuilder::fixed()
+                    .translation(Vector::new(0.13 * i as f64, 0.01 * i as f64, 0.0))
+                    .rotation(Vector::Z * 0.05 * (i as f64 - 2.5)),
+            );
+            let c = super::super::aperture_plate(&plate).unwrap();
+            world.insert_collider(c, Some(body));
+        }
+        for z in [-0.2, 0.2] {
+            let c =
+                ColliderBuilder::cuboid(0.4, 0.05, 0.002).translation(Vector::new(0.33, 0.02, z));
+            world.insert_collider(c, None);
+        }
+        let table = MaterialTable::from_config(&crate::dem::ParticlesConfig::default());
+        let groups = rapier3d_f64::prelude::InteractionGroups::all();
+        let mut s = BoxSupports::from_world(&world, &[], groups, &table).unwrap();
+        s.update(&world, 1e-3);
+        let pad = 6e-3;
+        let mut points = Vec::new();
+        // A grid over and beyond the row, at the plates' height and above and below,
+        // finer in x than a plate's pad (the bins' edges are in x).
+        for ix in -30..=820 {
+            for iy in -3..=3 {
+                for iz in -12..=12 {
+                    points.push([ix as f64 * 1e-3, iy as f64 * 4e-3, iz as f64 * 17e-3]);
+                }
+            }
+        }
+        let search = |s: &BoxSupports, p: [f64; 3], within: f64| {
+            let mut out = Vec::new();
+            s.near(p, within, |c| out.push(c));
+            out
+        };
+        let whole: Vec<_> = points.iter().map(|&p| search(&s, p, pad)).collect();
+        s.index(pad);
+        let (mut met, mut fewer) = (0, 0);
+        for (p, w) in points.iter().zip(&whole) {
+            assert_eq!(&search(&s, *p, pad), w, "at {p:?}");
+            assert_eq!(search(&s, *p, 0.5 * pad), {
+                let mut half = s.clone();
+                half.bin_pad = 0.0;
+                search(&half, *p, 0.5 * pad)
+            });
+            met += usize::from(!w.is_empty());
+            fewer += s.bins[s.bin_of(p[0])].len();
+        }
+        // The grid meets the supports, and the bins test fewer colliders than all 8.
+        assert!(met > 1000, "{met}");
+        assert!(fewer < 5 * points.len(), "{fewer}");
+        // A query wider than the bins were made for searches everything.
+        let far = [0.4, 0.0, 0.0];
+        let mut unbinned = s.clone();
+        unbinned.bin_pad = 0.0;
+        assert_eq!(search(&s, far, 0.3), search(&unbinned, far, 0.3));
+        assert!(!search(&s, far, 0.3).is_empty());
     }
 
     #[test]

@@ -195,6 +195,10 @@ struct WallContact {
     seed: f64,
     /// Normal impulse summed over the step's substeps, N s.
     p_sum: f64,
+    /// Normal and tangential effective masses over the step, kg (see
+    /// `OwnPairs::wall_masses`; set with the restitution target).
+    m_n: f64,
+    m_t: f64,
 }
 
 /// [`WallContact::sb`] of a support that is not a dynamic body.
@@ -1190,6 +1194,8 @@ impl OwnPairs {
                     sb: NO_BODY,
                     seed: 0.0,
                     p_sum,
+                    m_n: 0.0,
+                    m_t: 0.0,
                 });
                 let c = self.walls.len() - 1;
                 self.wall_seed(c, dt);
@@ -1220,6 +1226,7 @@ impl OwnPairs {
         // only, spheres kicked by the bed faster than they started escaped at the corner
         // of the end wall and a baffle of the 12 800-particle machine (docs/dem.md).
         let reach = reach + 2.0 * self.fastest[0];
+        boxes.index(self.max_radius + reach);
         for k in 0..self.pos.len() {
             if self.retired[k] {
                 continue;
@@ -1267,6 +1274,8 @@ impl OwnPairs {
                     sb,
                     seed: 0.0,
                     p_sum,
+                    m_n: 0.0,
+                    m_t: 0.0,
                 });
                 let w = self.walls.len() - 1;
                 let imp = contact_impulse(p_n, c.n, p_t);
@@ -1298,8 +1307,13 @@ impl OwnPairs {
 
     /// The restitution target of support contact `c` when the supports are kept: a
     /// contact that bore no impulse over the last step and approaches fast enough to
-    /// touch within `dt` bounces (rapier's rule, as for the pairs).
+    /// touch within `dt` bounces (rapier's rule, as for the pairs). Also keeps the
+    /// contact's effective masses for the step's sweeps (its support's inertia, the
+    /// contact point and the normal stay the step's).
     fn wall_seed(&mut self, c: usize, dt: f64) {
+        let (m_n, m_t) = self.wall_masses(c);
+        self.walls[c].m_n = m_n;
+        self.walls[c].m_t = m_t;
         let w = self.walls[c];
         let k = w.k as usize;
         let v = [0, 1, 2].map(|a| self.vel[k][a] - w.wall_v[a]);
@@ -1319,7 +1333,7 @@ impl OwnPairs {
             return;
         }
         let k = w.k as usize;
-        let (m, _) = self.wall_masses(c);
+        let m = w.m_n;
         let sv = self.support_velocity(c);
         let vn = dot([0, 1, 2].map(|a| self.vel[k][a] - sv[a]), w.n);
         let p_n = (w.p_n - m * (vn + w.seed)).max(0.0);
@@ -1425,7 +1439,7 @@ impl OwnPairs {
         } = *soft;
         let w = self.walls[c];
         let k = w.k as usize;
-        let (m, m_t) = self.wall_masses(c);
+        let (m, m_t) = (w.m_n, w.m_t);
         let vrel = |s: &Self| {
             let spin = cross(s.ang[k], scaled(-s.radius[k], w.n));
             let sv = s.support_velocity(c);
