@@ -234,3 +234,35 @@ fn the_identification_rig_with_own_pairs_carries_the_bed_as_with_rapiers() {
         force[0]
     );
 }
+
+/// The 12 800-particle machine of `flipflow bench --full --only machine-own` (the
+/// panel widened to 2.4 m, dt 4e-4 s) with our own pairs, seeds 1 and 2, for 0.45 s:
+/// the run neither diverges nor loses a sphere. With each support contact within its
+/// own particle's travel only, seed 2 lost 2 685 spheres at the corner of an end wall
+/// and a baffle and diverged at 0.23 s (docs/dem.md). About a minute a seed on two
+/// cores, so `#[ignore]`d: `cargo test --release --test suite twelve_thousand --
+/// --ignored`.
+#[test]
+#[ignore]
+fn twelve_thousand_eight_hundred_particles_stay_on_the_wide_panel() {
+    for seed in [1, 2] {
+        let mut s = machine::bench::bench_scenario(12_800, 4e-4);
+        s.seed = seed;
+        s.particles.pair_contacts = PairContacts::Own;
+        let mut tb = Testbed::new(&s).unwrap();
+        machine::install(&mut tb, &s).unwrap();
+        let steps = (0.45f64 / 4e-4).round() as usize;
+        for k in 0..steps {
+            if let Err(e) = tb.step() {
+                panic!("seed {seed}: step {k} of {steps}: {e}");
+            }
+        }
+        let d = tb.world().resource::<DeckState>();
+        let alive = d.alive.iter().filter(|&&a| a).count();
+        eprintln!(
+            "seed {seed}: {alive} of 12 800 in the deck's world, {} lost",
+            d.lost
+        );
+        assert_eq!(d.lost, 0, "seed {seed}: spheres lost");
+    }
+}
