@@ -251,31 +251,29 @@ impl BoxSupports {
         let p = Vector::new(p[0], p[1], p[2]);
         let (plo, phi) = (p - Vector::splat(within), p + Vector::splat(within));
         let overlaps = |lo: Vector, hi: Vector| plo.cmple(hi).all() && phi.cmpge(lo).all();
-        {
-            let (a, b, lo, hi) = self.spans[ci];
-            if a == b || !overlaps(lo, hi) {
-                return;
+        let (a, b, lo, hi) = self.spans[ci];
+        if a == b || !overlaps(lo, hi) {
+            return;
+        }
+        let within = within + self.travel[ci];
+        let c = &self.colliders[ci];
+        for (pi, bx) in self.boxes[a..b].iter().enumerate() {
+            if !overlaps(bx.lo, bx.hi) {
+                continue;
             }
-            let within = within + self.travel[ci];
-            let c = &self.colliders[ci];
-            for (pi, bx) in self.boxes[a..b].iter().enumerate() {
-                if !overlaps(bx.lo, bx.hi) {
-                    continue;
-                }
-                let (q, n, centre_gap) = closest(&bx.pose, bx.half, p);
-                if centre_gap >= within {
-                    continue;
-                }
-                each(BoxContact {
-                    collider: ci as u32,
-                    piece: pi as u32,
-                    body: c.body,
-                    q: [q.x, q.y, q.z],
-                    n: [n.x, n.y, n.z],
-                    centre_gap,
-                    friction: c.friction,
-                });
+            let (q, n, centre_gap) = closest(&bx.pose, bx.half, p);
+            if centre_gap >= within {
+                continue;
             }
+            each(BoxContact {
+                collider: ci as u32,
+                piece: pi as u32,
+                body: c.body,
+                q: [q.x, q.y, q.z],
+                n: [n.x, n.y, n.z],
+                centre_gap,
+                friction: c.friction,
+            });
         }
     }
 }

@@ -123,6 +123,36 @@ struct Softness {
     friction: bool,
 }
 
+/// The rules of [`OwnPairs`]'s contacts that differ between the tray (rapier's rules:
+/// its planes are the particles' only contacts) and the panel deck (the rules it was
+/// measured with, docs/dem.md "The panel deck's own supports"). The panel deck's
+/// cuboid contacts always take part within the prediction distance plus twice the
+/// fastest particle's travel (`OwnPairs::prepare_boxes`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Rules {
+    /// Friction in the biased pass as well as in the unbiased relaxation (the panel
+    /// deck); without, in the relaxation only (rapier's `friction_in_bias_pass:
+    /// false`, the tray).
+    friction_in_bias: bool,
+    /// A pair takes part within the prediction distance plus what its two particles
+    /// may travel in the step (the panel deck); without, within the prediction
+    /// distance alone, as rapier's narrow phase gives it (the tray).
+    reach_with_travel: bool,
+}
+
+impl Rules {
+    /// The tray's: rapier's.
+    const RAPIER: Self = Self {
+        friction_in_bias: false,
+        reach_with_travel: false,
+    };
+    /// The panel deck's.
+    const PANEL_DECK: Self = Self {
+        friction_in_bias: true,
+        reach_with_travel: true,
+    };
+}
+
 /// A particle pair of one step.
 #[derive(Debug, Clone, Copy)]
 struct Pair {
@@ -300,17 +330,12 @@ pub struct OwnPairs {
     boxes: Option<BoxSupports>,
     /// The cuboids near one particle (scratch).
     near: Vec<BoxContact>,
-    /// Whether every contact follows rapier's rules (the tray, whose planes are the
-    /// particles' only contacts): friction in the unbiased relaxation only (rapier's
-    /// `friction_in_bias_pass: false`) and a contact taking part within rapier's
-    /// prediction distance. Otherwise (the panel deck, as it was measured) friction in
-    /// both passes and the prediction distance plus what the contact's two bodies may
-    /// travel in the step.
-    rapier_rules: bool,
+    /// Where the contacts' rules differ between the tray and the panel deck.
+    rules: Rules,
     /// Whether setting a particle's velocity or pose wakes it. A particle that can never
     /// sleep (`can_sleep(false)`, as the bed's are) need not be woken, and rapier's
     /// `wake_up` reads and writes the body's activation: one more cache line per body
-    /// and call, about 7 ns per particle-step at 12 800 particles (docs/dem.md).
+    /// and call (docs/dem.md, "Cheaper sweeps").
     wake: bool,
     /// The solver substeps whose integration of gravity the carry reproduces while
     /// rapier steps the particles in one (the tray: rapier has no particle contact to
@@ -522,7 +547,11 @@ impl OwnPairs {
             supports,
             boxes,
             near: Vec::new(),
-            rapier_rules: supports.is_some(),
+            rules: if supports.is_some() {
+                Rules::RAPIER
+            } else {
+                Rules::PANEL_DECK
+            },
             wake,
             gravity_substeps,
             carry: if supports.is_some() {
@@ -664,7 +693,7 @@ impl OwnPairs {
             self.built_skin = self.skin.max(2.0 * (pd + fastest[0] + fastest[1]));
             self.rebuild(self.built_skin);
         }
-        let per_pair = !self.rapier_rules;
+        let per_pair = self.rules.reach_with_travel;
         self.prepare(pd, per_pair, dt);
         if self.boxes.is_some() {
             self.prepare_boxes(world, pd, dt);
@@ -676,7 +705,7 @@ impl OwnPairs {
             erp_inv_dt: ip.contact_softness.erp_inv_dt(h),
             cfm: ip.contact_softness.cfm_factor(h),
             max_corr: ip.max_corrective_velocity(),
-            friction: !self.rapier_rules,
+            friction: self.rules.friction_in_bias,
         };
         let relax = Softness {
             h,
