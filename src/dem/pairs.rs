@@ -845,17 +845,12 @@ impl OwnPairs {
                     v[1] + dv[1] + c[1],
                     v[2] + dv[2] + c[2],
                 ];
-                // Rapier caps a body's speed in its step (each substep, gravity's
-                // share added, and the capped velocity is the body's after it). A
-                // carry that would cross the cap would move the particle short of its
-                // shift and then be taken back whole (a 3 200-particle bed crushed on
-                // the 150 mm panel pushed spheres out by up to 11 mm in a step, carried
-                // at 28 m/s, and the run blew up). And a particle faster than the cap
-                // that a carry slows below it would leave the step uncapped, which a
-                // translation does not. Either takes its shift as a translation.
-                let u = [v[0] - c[0], v[1] - c[1], v[2] - c[2]];
-                let limit = (max_speed - g_len * dt).max(0.0);
-                if dot(v, v) <= limit * limit && dot(u, u) <= limit * limit {
+                // Rapier caps a body's speed in its step: a carry that would cross the
+                // cap would move the particle short of its shift and then be taken
+                // back whole (a 3 200-particle bed crushed on the 150 mm panel pushed
+                // spheres out by up to 11 mm in a step, carried at 28 m/s, and the run
+                // blew up). Such a particle takes its shift as a translation.
+                if dot(v, v) <= max_speed * max_speed {
                     self.carry[k] = c;
                     b.set_linvel(Vector::new(v[0], v[1], v[2]), self.wake);
                     b.set_angvel(Vector::new(w[0], w[1], w[2]), self.wake);
