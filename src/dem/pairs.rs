@@ -138,6 +138,11 @@ struct Rules {
     /// may travel in the step (the panel deck); without, within the prediction
     /// distance alone, as rapier's narrow phase gives it (the tray).
     reach_with_travel: bool,
+    /// The push-out shift carried through rapier's integration as extra velocity (the
+    /// tray, see `OwnPairs::carry`); without, set as a translation (the panel deck:
+    /// carried there, the wide 12 800-particle deck blew up at 0.23 s where
+    /// translations ran on, docs/dem.md "The panel deck's own supports").
+    carry: bool,
 }
 
 impl Rules {
@@ -145,11 +150,13 @@ impl Rules {
     const RAPIER: Self = Self {
         friction_in_bias: false,
         reach_with_travel: false,
+        carry: true,
     };
     /// The panel deck's.
     const PANEL_DECK: Self = Self {
         friction_in_bias: true,
         reach_with_travel: true,
+        carry: false,
     };
 }
 
@@ -218,10 +225,10 @@ struct WallContact {
     p_n: f64,
     p_t: [f64; 3],
     /// The support's dynamic body (a panel segment) in [`OwnPairs`]'s support bodies,
-    /// which takes the reaction when the supports are kept; [`NO_BODY`] for a fixed or
-    /// kinematic support.
+    /// which takes the reaction; [`NO_BODY`] for a fixed or kinematic support (the
+    /// tray's planes, the baffles and end walls).
     sb: u32,
-    /// Restitution target of a kept support, m/s (see [`Pair::seed`]).
+    /// Restitution target, m/s (see [`Pair::seed`]).
     seed: f64,
     /// Normal impulse summed over the step's substeps, N s.
     p_sum: f64,
@@ -234,9 +241,9 @@ struct WallContact {
 /// [`WallContact::sb`] of a support that is not a dynamic body.
 const NO_BODY: u32 = u32::MAX;
 
-/// A dynamic body the particles lean on (a panel segment), as the pair solve sees it
-/// when the supports are kept: a free rigid body whose velocity the support impulses
-/// change (its joints stay rapier's).
+/// A dynamic body the particles lean on (a panel segment), as the pair solve sees it:
+/// a free rigid body whose velocity the support impulses change (its joints stay
+/// rapier's).
 #[derive(Debug, Clone, Copy)]
 struct SupportBody {
     handle: RigidBodyHandle,
@@ -343,12 +350,10 @@ pub struct OwnPairs {
     gravity_substeps: usize,
     /// The velocity each particle was given on top of its own for rapier's coming step,
     /// m/s, so that rapier's integration moves it by the push-out shift and the gravity
-    /// ramp too (the tray: see [`OwnPairs::after_step`]); empty where the shift is set
-    /// as a translation (the panel deck: carried there, the wide 12 800-particle deck
-    /// blew up at 0.23 s where translations ran on, docs/dem.md "The panel deck's own
-    /// supports").
+    /// ramp too (see [`OwnPairs::after_step`]); empty where the shift is set as a
+    /// translation ([`Rules::carry`]).
     carry: Vec<[f64; 3]>,
-    /// The dynamic bodies the particles lean on this step (kept supports only).
+    /// The dynamic bodies the particles lean on this step (the panel deck's segments).
     support_bodies: Vec<SupportBody>,
     /// Each support body's velocity (linear, angular) as the last write-back left it.
     support_memory: Vec<(RigidBodyHandle, [f64; 3], [f64; 3])>,
@@ -515,6 +520,11 @@ impl OwnPairs {
             let a = world.bodies[b].activation();
             a.sleeping || a.normalized_linear_threshold >= 0.0 || a.angular_threshold >= 0.0
         });
+        let rules = if supports.is_some() {
+            Rules::RAPIER
+        } else {
+            Rules::PANEL_DECK
+        };
         let t = &bed.table;
         let p = MaterialTag::Particle;
         Self {
@@ -547,14 +557,10 @@ impl OwnPairs {
             supports,
             boxes,
             near: Vec::new(),
-            rules: if supports.is_some() {
-                Rules::RAPIER
-            } else {
-                Rules::PANEL_DECK
-            },
+            rules,
             wake,
             gravity_substeps,
-            carry: if supports.is_some() {
+            carry: if rules.carry {
                 vec![[0.0; 3]; n]
             } else {
                 Vec::new()
@@ -1334,11 +1340,11 @@ impl OwnPairs {
         }
     }
 
-    /// The restitution target of support contact `c` when the supports are kept: a
-    /// contact that bore no impulse over the last step and approaches fast enough to
-    /// touch within `dt` bounces (rapier's rule, as for the pairs). Also keeps the
-    /// contact's effective masses for the step's sweeps (its support's inertia, the
-    /// contact point and the normal stay the step's).
+    /// The restitution target of support contact `c`: a contact that bore no impulse
+    /// over the last step and approaches fast enough to touch within `dt` bounces
+    /// (rapier's rule, as for the pairs). Also keeps the contact's effective masses for
+    /// the step's sweeps (its support's inertia, the contact point and the normal stay
+    /// the step's).
     fn wall_seed(&mut self, c: usize, dt: f64) {
         let (m_n, m_t) = self.wall_masses(c);
         self.walls[c].m_n = m_n;
