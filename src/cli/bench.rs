@@ -22,6 +22,15 @@ pub struct BenchArgs {
 /// A benchmark group: its name and the function that measures its figures.
 type Group = (&'static str, fn() -> anyhow::Result<Vec<Figure>>);
 
+/// Rapier's floor at the DEM benchmark's counts (`crate::dem::floor`).
+fn rapier_floor() -> anyhow::Result<Vec<Figure>> {
+    use crate::dem::floor;
+    Ok(floor::floor_figures(
+        &[800, 3200, 12_800],
+        floor::TIMED_BODY_STEPS,
+    ))
+}
+
 /// Run the command.
 pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     let groups: Vec<Group> = vec![
@@ -41,7 +50,8 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
     // 7 s simulated to reach it), and the loaded machine at 800 particles on the x-only
     // and the 3D frames (`--only machine-3d`, ~20 wall-seconds), and the loaded machine
     // with our own particle pairs against rapier's at 800 and 3 200 (`--only
-    // machine-own`, ~4 CPU-minutes; --full adds 12 800).
+    // machine-own`, ~4 CPU-minutes; --full adds 12 800), and rapier's bare per-body cost
+    // at 800, 3 200 and 12 800 free bodies (`--only rapier-floor`, ~15 s).
     let groups: Vec<Group> = match args.only.as_deref() {
         Some("dem-steady") if !args.full => vec![("dem-steady", || {
             Ok(crate::dem::bench::steady_figures(
@@ -54,6 +64,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
         Some("machine-3d") if !args.full => {
             vec![("machine-3d", crate::machine::bench::frames_3d_figures)]
         }
+        Some("rapier-floor") if !args.full => vec![("rapier-floor", rapier_floor)],
         Some("machine-own") if !args.full => vec![("machine-own", || {
             crate::machine::bench::own_pairs_figures(&crate::machine::bench::OWN_PAIR_COUNTS)
         })],
@@ -76,6 +87,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<()> {
             crate::machine::bench::own_pairs_figures(&counts)
         }),
         ("screen", crate::screen_deck::bench::bench_figures),
+        ("rapier-floor", rapier_floor),
     ];
     // The largest workload: the loaded machine's 12 800 particles with --full.
     let mut estimate = crate::budget::Estimate::new("flipflow bench");

@@ -34,6 +34,7 @@ mod bed;
 pub mod bench;
 mod box_support;
 mod error;
+pub mod floor;
 mod material;
 mod observables;
 mod pairs;
