@@ -328,6 +328,13 @@ pub struct OwnPairs {
     previous: Vec<Pair>,
     /// The listed pairs within reach this step.
     active: Vec<u32>,
+    /// Copies of the active pairs, in the same order: the step's sweeps read and write
+    /// these, one dense run, and `apply` puts their impulses back into `pairs` at its
+    /// end. Read through `active` from the whole list (some 7 MB at 12 800 particles),
+    /// the load of a pair's record took 28 % of `solve_pair`'s samples at 12 800
+    /// particles against 6 % at 800 (docs/dem.md, "The active pairs in a run of their
+    /// own").
+    act: Vec<Pair>,
     friction: f64,
     restitution: f64,
     max_radius: f64,
@@ -551,6 +558,7 @@ impl OwnPairs {
             pairs: Vec::new(),
             previous: Vec::new(),
             active: Vec::new(),
+            act: Vec::new(),
             radius,
             friction: t.friction_of(p, p),
             restitution: t.restitution_of(p, p),
@@ -731,8 +739,8 @@ impl OwnPairs {
                 self.warm_start();
             }
             for _ in 0..self.settings.iterations {
-                for a in 0..self.active.len() {
-                    self.solve_pair(self.active[a] as usize, &biased);
+                for a in 0..self.act.len() {
+                    self.solve_pair(a, &biased);
                 }
                 for c in 0..self.walls.len() {
                     self.solve_wall(c, &biased);
@@ -764,27 +772,31 @@ impl OwnPairs {
                 self.relinearise(top, h * (s + 1) as f64);
             }
             for _ in 0..PAIR_RELAXATIONS {
-                for a in 0..self.active.len() {
-                    self.solve_pair(self.active[a] as usize, &relax);
+                for a in 0..self.act.len() {
+                    self.solve_pair(a, &relax);
                 }
                 for c in 0..self.walls.len() {
                     self.solve_wall(c, &relax);
                 }
             }
-            for a in 0..self.active.len() {
-                let c = self.active[a] as usize;
-                let pr = &mut self.pairs[c];
+            for pr in &mut self.act {
                 pr.p_sum = if s == 0 { pr.p_n } else { pr.p_sum + pr.p_n };
             }
             for w in &mut self.walls {
                 w.p_sum = if s == 0 { w.p_n } else { w.p_sum + w.p_n };
             }
         }
-        for a in 0..self.active.len() {
-            self.solve_restitution(self.active[a] as usize);
+        for a in 0..self.act.len() {
+            self.solve_restitution(a);
         }
         for c in 0..self.walls.len() {
             self.solve_wall_restitution(c);
+        }
+        // The active pairs' impulses back into the list (the next step's warm start;
+        // the rest of a record the next step computes again).
+        for (pr, &c) in self.act.iter().zip(&self.active) {
+            let q = &mut self.pairs[c as usize];
+            (q.p_n, q.p_t, q.p_sum) = (pr.p_n, pr.p_t, pr.p_sum);
         }
         // The reactions on the dynamic supports (panel segments): their velocity
         // changes in the solve.
@@ -906,9 +918,8 @@ impl OwnPairs {
     /// deck's top face at `deck_top`, a rapier contact's support moved with its
     /// velocity for `elapsed` seconds), along the step's normals.
     fn relinearise(&mut self, deck_top: Option<f64>, elapsed: f64) {
-        for a in 0..self.active.len() {
-            let c = self.active[a] as usize;
-            let (i, j) = (self.pairs[c].i as usize, self.pairs[c].j as usize);
+        for a in 0..self.act.len() {
+            let (i, j) = (self.act[a].i as usize, self.act[a].j as usize);
             let d = [
                 self.pos[j][0] - self.pos[i][0],
                 self.pos[j][1] - self.pos[i][1],
@@ -916,7 +927,7 @@ impl OwnPairs {
             ];
             // The normal stays the step's (as rapier's does over its substeps): the gap
             // is the separation along it.
-            let pr = &mut self.pairs[c];
+            let pr = &mut self.act[a];
             pr.gap = dot(d, pr.n) - self.radius[i] - self.radius[j];
         }
         if self.boxes.is_some() {
@@ -949,12 +960,11 @@ impl OwnPairs {
     /// Apply the active pairs' and the planes' impulses again (the warm start of a
     /// substep after the first).
     fn warm_start(&mut self) {
-        for a in 0..self.active.len() {
-            let c = self.active[a] as usize;
-            let pr = self.pairs[c];
+        for a in 0..self.act.len() {
+            let pr = self.act[a];
             let p = contact_impulse(pr.p_n, pr.n, pr.p_t);
             if p != [0.0; 3] {
-                self.push(c, p);
+                self.push(a, p);
             }
         }
         for c in 0..self.walls.len() {
@@ -973,8 +983,7 @@ impl OwnPairs {
             ..PairStats::default()
         };
         let mut sum = 0.0;
-        for &a in &self.active {
-            let p = &self.pairs[a as usize];
+        for p in &self.act {
             if p.gap < 0.0 {
                 s.touching += 1;
                 sum -= p.gap;
@@ -1119,6 +1128,7 @@ impl OwnPairs {
         let bounce_reach = self.bounce_reach(h);
         let substeps = self.settings.substeps.max(1);
         self.active.clear();
+        self.act.clear();
         for c in 0..self.pairs.len() {
             let (i, j) = (self.pairs[c].i as usize, self.pairs[c].j as usize);
             let d = [
@@ -1167,10 +1177,12 @@ impl OwnPairs {
             };
             pr.p_t = tangential(pr.p_t, nrm);
             let (pn, pt) = (pr.p_n, pr.p_t);
+            let copy = *pr;
             self.active.push(c as u32);
+            self.act.push(copy);
             let p = contact_impulse(pn, nrm, pt);
             if p != [0.0; 3] {
-                self.push(c, p);
+                self.push(self.act.len() - 1, p);
             }
         }
     }
@@ -1504,9 +1516,9 @@ impl OwnPairs {
         }
     }
 
-    /// Apply the impulse `p` (on `j`, minus on `i`) at the contact of pair `c`.
+    /// Apply the impulse `p` (on `j`, minus on `i`) at the contact of active pair `c`.
     fn push(&mut self, c: usize, p: [f64; 3]) {
-        let pr = self.pairs[c];
+        let pr = self.act[c];
         let (i, j) = (pr.i as usize, pr.j as usize);
         axpy(&mut self.vel[j], self.inv_mass[j], p);
         axpy(&mut self.vel[i], -self.inv_mass[i], p);
@@ -1516,9 +1528,9 @@ impl OwnPairs {
         axpy(&mut self.ang[i], -self.radius[i] * self.inv_inertia[i], tq);
     }
 
-    /// Velocity of `j`'s contact point relative to `i`'s, pair `c`.
+    /// Velocity of `j`'s contact point relative to `i`'s, active pair `c`.
     fn relative_velocity(&self, c: usize) -> [f64; 3] {
-        let pr = &self.pairs[c];
+        let pr = &self.act[c];
         let (i, j) = (pr.i as usize, pr.j as usize);
         let wi = cross(self.ang[i], scaled(self.radius[i], pr.n));
         let wj = cross(self.ang[j], scaled(-self.radius[j], pr.n));
@@ -1529,7 +1541,7 @@ impl OwnPairs {
         ]
     }
 
-    /// One projected Gauss–Seidel update of pair `c`: normal, then friction.
+    /// One projected Gauss–Seidel update of active pair `c`: normal, then friction.
     fn solve_pair(&mut self, c: usize, soft: &Softness) {
         let Softness {
             h,
@@ -1538,7 +1550,7 @@ impl OwnPairs {
             max_corr,
             friction,
         } = *soft;
-        let pr = self.pairs[c];
+        let pr = self.act[c];
         // A pair apart that bore nothing (most pairs within reach: 1.2-1.8 per
         // particle, 0.02-0.3 touching, in the tray) stays at zero while it does not
         // approach faster than it closes its gap in the substep: `vn + gap / h >= 0`.
@@ -1560,7 +1572,7 @@ impl OwnPairs {
         let soft = if pr.gap <= 0.0 { cfm } else { 1.0 };
         let p_n = soft * (pr.p_n - pr.m_n * (vn + rhs)).max(0.0);
         let dp = p_n - pr.p_n;
-        self.pairs[c].p_n = p_n;
+        self.act[c].p_n = p_n;
         if dp != 0.0 {
             self.push(c, scaled(dp, pr.n));
         }
@@ -1573,7 +1585,7 @@ impl OwnPairs {
         }
         let vrel = self.relative_velocity(c);
         let (pt, dpt) = coulomb(pr.p_t, pr.m_t, vrel, pr.n, self.friction * p_n);
-        self.pairs[c].p_t = pt;
+        self.act[c].p_t = pt;
         if dpt != [0.0; 3] {
             self.push(c, dpt);
         }
@@ -1582,16 +1594,16 @@ impl OwnPairs {
     /// Rapier's end-of-step restitution: a pair new in the step that approached and
     /// took a normal impulse leaves at `e` times its approach speed (rigidly).
     fn solve_restitution(&mut self, c: usize) {
-        let pr = self.pairs[c];
+        let pr = self.act[c];
         if !(pr.seed < 0.0 && pr.p_sum > 0.0) {
             return;
         }
         let vn = dot(self.relative_velocity(c), pr.n);
         let p_n = (pr.p_n - pr.m_n * (vn + pr.seed)).max(0.0);
         let dp = p_n - pr.p_n;
-        self.pairs[c].p_n = p_n;
+        self.act[c].p_n = p_n;
         if self.settings.substeps > 1 {
-            self.pairs[c].p_sum += dp;
+            self.act[c].p_sum += dp;
         }
         if dp != 0.0 {
             self.push(c, scaled(dp, pr.n));
