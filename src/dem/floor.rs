@@ -66,8 +66,10 @@ impl Layout {
 pub struct Floor {
     layout: Layout,
     worlds: Vec<PhysicsWorld>,
-    /// Each body's world and handle.
-    bodies: Vec<(usize, RigidBodyHandle)>,
+    /// Bodies per world: body `i` is in world `i / per_world`.
+    per_world: usize,
+    /// Each body's handle in its world.
+    bodies: Vec<RigidBodyHandle>,
     /// The velocities read back, m/s (our compact array).
     vel: Vec<[f64; 3]>,
     step: u64,
@@ -99,14 +101,13 @@ impl Floor {
                         .translation(Vector::new(c[0], c[1], c[2])),
                     Layout::Dynamic | Layout::Chunked => particle_body(c),
                 };
-                let w = i / per_world;
-                let h = worlds[w].insert_body(b.additional_mass_properties(props));
-                (w, h)
+                worlds[i / per_world].insert_body(b.additional_mass_properties(props))
             })
             .collect();
         Self {
             layout,
             worlds,
+            per_world,
             bodies,
             vel: vec![[0.0; 3]; n],
             step: 0,
@@ -117,8 +118,9 @@ impl Floor {
     pub fn centers_m(&self) -> Vec<[f64; 3]> {
         self.bodies
             .iter()
-            .map(|&(w, h)| {
-                let p = self.worlds[w].bodies[h].translation();
+            .enumerate()
+            .map(|(i, &h)| {
+                let p = self.worlds[i / self.per_world].bodies[h].translation();
                 [p.x, p.y, p.z]
             })
             .collect()
@@ -141,31 +143,17 @@ impl Floor {
         let write = |w: &mut PhysicsWorld, h: RigidBodyHandle, v: [f64; 3]| {
             w.bodies[h].set_linvel(Vector::new(v[0], v[1] + dv, v[2]), false);
         };
-        if self.layout == Layout::Chunked {
-            let mut start = 0;
-            for (k, w) in self.worlds.iter_mut().enumerate() {
-                let end = self.bodies[start..]
-                    .iter()
-                    .position(|&(wk, _)| wk != k)
-                    .map_or(self.bodies.len(), |e| start + e);
-                for i in start..end {
-                    write(w, self.bodies[i].1, self.vel[i]);
-                }
-                w.step();
-                for i in start..end {
-                    let v = w.bodies[self.bodies[i].1].linvel();
-                    self.vel[i] = [v.x, v.y, v.z];
-                }
-                start = end;
-            }
-        } else {
-            let w = &mut self.worlds[0];
-            for (i, &(_, h)) in self.bodies.iter().enumerate() {
-                write(w, h, self.vel[i]);
+        // Body `i` lives in world `i / per_world`: each world is written back, stepped
+        // and read in turn (one world holds them all but in the cut layout).
+        let n = self.bodies.len();
+        for (k, w) in self.worlds.iter_mut().enumerate() {
+            let range = k * self.per_world..((k + 1) * self.per_world).min(n);
+            for i in range.clone() {
+                write(w, self.bodies[i], self.vel[i]);
             }
             w.step();
-            for (i, &(_, h)) in self.bodies.iter().enumerate() {
-                let v = w.bodies[h].linvel();
+            for i in range {
+                let v = w.bodies[self.bodies[i]].linvel();
                 self.vel[i] = [v.x, v.y, v.z];
             }
         }
@@ -174,7 +162,7 @@ impl Floor {
 }
 
 /// CPU nanoseconds per body-step of `n` bodies in `layout`: a fifth of the timed steps
-/// as a warm-up, then [`TIMED_BODY_STEPS`] body-steps on the calling thread's clock.
+/// as a warm-up, then about `body_steps` body-steps on the calling thread's clock.
 pub fn ns_per_body_step(n: usize, layout: Layout, body_steps: usize) -> f64 {
     let mut f = Floor::new(n, layout);
     let steps = (body_steps / n.max(1)).max(1);

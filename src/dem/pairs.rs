@@ -323,7 +323,8 @@ pub struct OwnPairs {
     /// The skin the list was last built with, m.
     built_skin: f64,
     skin: f64,
-    /// Listed pairs, sorted by `(i, j)`, with their impulses.
+    /// Listed pairs, sorted by `(i, j)`, with their impulses as the last step left them
+    /// (during a step the active pairs are solved in `act`).
     pairs: Vec<Pair>,
     previous: Vec<Pair>,
     /// The listed pairs within reach this step.
